@@ -48,9 +48,9 @@ def summary_row(label: str, summary: dict) -> dict:
            "wall_time_s": summary.get("wall_time_s", math.nan)}
     zones = summary.get("friction_zones", {})
     for z in ZONES:
-        row[f"mu_{z}"] = zones.get(z, {}).get("mu_mean", math.nan)
-        row[f"p_nom_{z}_MPa"] = zones.get(z, {}).get("p_nom_mean_MPa", math.nan)
-        row[f"p_lub_{z}_MPa"] = zones.get(z, {}).get("p_lub_mean_MPa", math.nan)
+        row[f"mu_{z}"] = zones.get(z, {}).get("mean_mu", math.nan)
+        row[f"p_nom_{z}_MPa"] = zones.get(z, {}).get("mean_p_nom_MPa", math.nan)
+        row[f"p_lub_{z}_MPa"] = zones.get(z, {}).get("mean_p_lub_MPa", math.nan)
     for key, value in summary.get("counters", {}).items():
         row[f"count_{key}"] = value
     return row

@@ -203,11 +203,11 @@ def _is_complete(folder: Path, record: dict) -> dict | None:
 
 
 def _zone_mu(summary: dict) -> dict[str, float]:
-    """Per-zone mean friction from the summary's ``friction_zones`` ({zone: {"mu_mean": ...}})."""
+    """Per-zone mean friction from the summary's ``friction_zones`` ({zone: {"mean_mu": ...}})."""
     zones = summary.get("friction_zones") or {}
     out = {}
     for zone, value in zones.items():
-        mu = value.get("mu_mean") if isinstance(value, dict) else None
+        mu = value.get("mean_mu") if isinstance(value, dict) else None
         if isinstance(mu, (int, float)):
             out[f"mu_{zone}"] = float(mu)
     return out

@@ -4,7 +4,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from formsim.friction.kernel import (COUNT_TABLE_PRESSURE_CLAMP, COUNT_TABLE_STRAIN_CLAMP,
+from formsim.friction.kernel import (COUNT_TABLE_LOOKUPS, COUNT_TABLE_PRESSURE_CLAMP,
+                                     COUNT_TABLE_PRESSURE_LOW, COUNT_TABLE_STRAIN_CLAMP,
                                      N_COUNTERS, N_OUT, N_STATE, OUT_ALPHA, OUT_H, OUT_MU,
                                      OUT_P_LUB, OUT_REGIME, OUT_TAU_SOL, REGIME_BOUNDARY,
                                      friction_setup)
@@ -45,7 +46,7 @@ def test_bilinear_against_naive_with_clamp_counts(pts):
     e = np.array([b for _, b, _ in pts])
     tool = np.array([c for _, _, c in pts])
     out, counters = run_kernel(params, p, e, tool)
-    n_p = n_e = 0
+    n_hi = n_lo = n_e = n_look = 0
     for i in range(p.size):
         if tool[i] < 0:
             assert np.all(out[i] == 0.0)
@@ -54,16 +55,20 @@ def test_bilinear_against_naive_with_clamp_counts(pts):
         mu, cp, ce = bilinear(t.pressure_MPa, t.strain, t.mu, p[i], e[i])
         alpha, _, _ = bilinear(t.pressure_MPa, t.strain, t.alpha, p[i], e[i])
         depth, _, _ = bilinear(t.pressure_MPa, t.strain, t.pocket_depth_mm, p[i], e[i])
-        n_p += cp
+        n_hi += cp and p[i] > t.pressure_MPa[-1]
+        n_lo += cp and 0.0 < p[i] < t.pressure_MPa[0]
         n_e += ce
+        n_look += p[i] > 0.0
         assert out[i, OUT_MU] == pytest.approx(mu, abs=1e-12)
         assert out[i, OUT_ALPHA] == pytest.approx(alpha, abs=1e-12)
         assert out[i, OUT_H] == pytest.approx(depth, abs=1e-12)
         assert out[i, OUT_TAU_SOL] == pytest.approx(mu * p[i], abs=1e-10)
         assert out[i, OUT_P_LUB] == 0.0
         assert out[i, OUT_REGIME] == REGIME_BOUNDARY
-    assert counters[COUNT_TABLE_PRESSURE_CLAMP] == n_p
+    assert counters[COUNT_TABLE_PRESSURE_CLAMP] == n_hi
+    assert counters[COUNT_TABLE_PRESSURE_LOW] == n_lo
     assert counters[COUNT_TABLE_STRAIN_CLAMP] == n_e
+    assert counters[COUNT_TABLE_LOOKUPS] == n_look
 
 
 def test_grid_nodes_are_reproduced_and_clamps_are_counted():
@@ -72,13 +77,14 @@ def test_grid_nodes_are_reproduced_and_clamps_are_counted():
     pp, ee = np.meshgrid(P_GRID, E_GRID, indexing="ij")
     out, counters = run_kernel(params, pp.ravel(), ee.ravel(), np.zeros(pp.size))
     assert np.array_equal(out[:, OUT_MU], t.mu.ravel())
-    assert np.all(counters == 0)
+    assert counters[COUNT_TABLE_LOOKUPS] == pp.size and np.count_nonzero(counters) == 1
     # beyond every edge: the edge value, one count per point and direction
     out, counters = run_kernel(params, np.array([0.1, 100.0, 5.0, 5.0]), np.array([0.2, 0.2, -0.1, 0.9]),
                                np.zeros(4))
     assert out[0, OUT_MU] == pytest.approx(np.interp(0.2, E_GRID, t.mu[0]))
     assert out[1, OUT_MU] == pytest.approx(np.interp(0.2, E_GRID, t.mu[-1]))
-    assert counters[COUNT_TABLE_PRESSURE_CLAMP] == 2 and counters[COUNT_TABLE_STRAIN_CLAMP] == 2
+    assert counters[COUNT_TABLE_PRESSURE_CLAMP] == 1 and counters[COUNT_TABLE_PRESSURE_LOW] == 1
+    assert counters[COUNT_TABLE_STRAIN_CLAMP] == 2 and counters[COUNT_TABLE_LOOKUPS] == 4
 
 
 def test_scenario_table_setup_matches_the_boundary_table(root):
@@ -104,5 +110,5 @@ def test_scenario_table_setup_matches_the_boundary_table(root):
     out, counters = run_kernel(setup.params, p, e, np.zeros(50))
     assert np.allclose(out[:, OUT_MU], table.interpolate("mu", p, e), atol=1e-12)
     assert np.allclose(out[:, OUT_H], table.interpolate("pocket_depth_mm", p, e), atol=1e-15)
-    assert np.all(counters == 0)
+    assert counters[COUNT_TABLE_LOOKUPS] == 50 and np.count_nonzero(counters) == 1
     assert 0.1 < out[:, OUT_MU].min() and out[:, OUT_MU].max() < 0.25

@@ -28,9 +28,9 @@ def test_run_compare_writes_both_runs_and_lubrication_fields(tmp_path):
         assert float(rows[label]["max_punch_force_N"]) == pytest.approx(s["max_punch_force_N"], rel=1e-5)
     assert (out / "comparison.png").stat().st_size > 0
     # Coulomb: every contact point at mu = 0.155 in every zone
-    assert all(z["mu_mean"] == pytest.approx(0.155) for z in base_s["friction_zones"].values())
+    assert all(z["mean_mu"] == pytest.approx(0.155) for z in base_s["friction_zones"].values())
     assert 0.0 <= main_s["lubricated_fraction"] <= 1.0 and main_s["max_p_lub_MPa"] >= 0.0
-    assert all("p_lub_mean_MPa" in z for z in main_s["friction_zones"].values())
+    assert all("mean_p_lub_MPa" in z for z in main_s["friction_zones"].values())
     last = meshio.read(out / output.read_pvd(out / "sheet.pvd")[-1][1]).point_data
     for face in ("top", "bottom"):
         contact = last[f"p_nom_{face}_MPa"] > 0

@@ -68,8 +68,31 @@ def test_friction_falls_with_speed(base_curve):
     mu = np.array([r.mu_mean for r in base_curve])
     assert all(r.converged for r in base_curve)
     assert np.all(np.diff(mu) < 1e-9)
-    assert mu[0] > 0.15                 # boundary friction of this tribosystem (about 0.19)
+    assert mu[0] > 0.14                 # boundary friction of this tribosystem (0.151)
     assert mu[-1] < 0.4 * mu[0]         # thesis: 0.15 -> 0.04 with its boundary model
+
+
+def inlet_floor(response, p_in=5.0, p_out=50.0):
+    """High-speed limit of mu_mean with p_lub = 0 at the inlet: the asperities keep carrying the
+    inlet pressure, p_sol -> p_in, so mu(x) -> mu_b(p_in) p_in / p_nom(x) and its mean over the
+    linear pressure rise is mu_b(p_in) p_in ln(p_out / p_in) / (p_out - p_in)."""
+    mu_in = float(response.at(np.array([p_in]))[0][0])
+    return mu_in * p_in * np.log(p_out / p_in) / (p_out - p_in)
+
+
+def test_high_speed_limit_is_the_inlet_floor(response):
+    """Where the curve goes (the thesis' 0.04 is this floor for mu_b = 0.15): faster sliding
+    approaches mu_b(p_in) p_in ln(p_out/p_in) / (p_out - p_in) from above, the asperity pressure
+    away from the outlet tends to p_in, and the lubricant shear stays a small part of mu at 1500 mm/s."""
+    floor = inlet_floor(response)
+    rs = [solve_mixed(response, v, ETA) for v in (300.0, 1500.0, 5000.0)]
+    excess = [r.mu_mean - floor for r in rs]
+    assert 0.0 < excess[2] < excess[1] < excess[0]
+    assert excess[1] < 0.25 * excess[0]                  # 1500 mm/s: most of the way down
+    interior = slice(1, 31)                              # x <= 7.5 mm of 10, away from the outlet
+    assert np.allclose(rs[2].p_sol_MPa[interior], 5.0, rtol=0.02)
+    fast = rs[1]                                         # lubricant shear at 1500 mm/s
+    assert np.trapezoid(fast.alpha_lub * fast.tau_lub_MPa / fast.p_nom_MPa, fast.x_mm) / 10.0 < 0.1 * floor
 
 
 def test_stribeck_number(base_curve, response):

@@ -51,8 +51,8 @@ def fake_run(scenario_path, out_dir, overrides, progress=False):
     x = np.linspace(0.0, bhf, 5000) * amount
     force = 1e3 * bhf + 100.0 * _fake_kernel(x) / x.size
     summary = {"complete": True, "steady_punch_force_N": force, "max_punch_force_N": 1.1 * force,
-               "wall_time_s": 0.01, "friction_zones": {"die_shoulder": {"mu_mean": 0.1 / amount, "p_nom_mean_MPa": 5.0},
-                                                       "blankholder": {"mu_mean": 0.12, "p_nom_mean_MPa": 2.0}},
+               "wall_time_s": 0.01, "friction_zones": {"die_shoulder": {"mean_mu": 0.1 / amount, "mean_p_nom_MPa": 5.0},
+                                                       "blankholder": {"mean_mu": 0.12, "mean_p_nom_MPa": 2.0}},
                "numba_cache_hits": sum(_fake_kernel.stats.cache_hits.values()),
                "numba_num_threads": numba.config.NUMBA_NUM_THREADS,
                "numba_cache_misses": sum(_fake_kernel.stats.cache_misses.values())}
@@ -194,7 +194,7 @@ def test_sweep_rows_equal_direct_runs_and_a_failure_is_isolated(tmp_path, cluste
             ref = fake_run(tmp_path / "base.toml", tmp_path / "ref" / v.name, list(v.overrides))
             assert row["status"] == "ok" and row["error"] == ""
             assert float(row["steady_punch_force_N"]) == ref["steady_punch_force_N"]
-            assert float(row["mu_die_shoulder"]) == ref["friction_zones"]["die_shoulder"]["mu_mean"]
+            assert float(row["mu_die_shoulder"]) == ref["friction_zones"]["die_shoulder"]["mean_mu"]
     assert (out / "sweep_steady_punch_force_N.png").exists()
     x_key, xs, series = sweep_series(load_card(card, SweepCard), res["variants"], res["rows"])
     assert x_key == "process.blankholder_force_kN" and xs == [10.0, 25.0]
@@ -361,7 +361,7 @@ def test_real_sweep_on_two_workers_equals_the_runs_one_by_one(tmp_path):
         for col in ("steady_punch_force_N", "max_punch_force_N"):
             assert float(row[col]) == pytest.approx(ref[col], rel=1e-9, abs=0.0)
         for zone, z in ref["friction_zones"].items():
-            assert float(row[f"mu_{zone}"]) == pytest.approx(z["mu_mean"], rel=1e-9)
+            assert float(row[f"mu_{zone}"]) == pytest.approx(z["mean_mu"], rel=1e-9)
     forces = [float(r["steady_punch_force_N"]) for r in rows]
     assert forces[0] < forces[1] < forces[2]  # more blankholder force, more punch force
     assert (out / "sweep_steady_punch_force_N.png").exists()

@@ -55,9 +55,9 @@ def test_short_run_outputs_and_blankholder_load(tmp_path):
     assert np.mean(hist["blankholder_force_N"][closed]) == pytest.approx(10e3, rel=0.02)
     # under the blankholder: p_nom = F / (contact length x width), mu = the Coulomb value
     zone = summary["friction_zones"]["blankholder"]
-    assert zone["mu_mean"] == pytest.approx(0.155)
+    assert zone["mean_mu"] == pytest.approx(0.155)
     length = zone["points"] * 2.5
-    assert zone["p_nom_mean_MPa"] == pytest.approx(5e3 / (length * 25.0), rel=0.15)
+    assert zone["mean_p_nom_MPa"] == pytest.approx(5e3 / (length * 25.0), rel=0.15)
     frames = read_pvd(tmp_path / "sheet.pvd")
     assert len(frames) >= 3 and all(b > a for (a, _), (b, _) in zip(frames, frames[1:]))
     mesh = meshio.read(tmp_path / frames[-1][1])

@@ -57,7 +57,7 @@ def test_compare_writes_both_models_from_their_summaries(tmp_path):
         assert float(rows[model]["max_punch_force_N"]) == pytest.approx(s["max_punch_force_N"], rel=1e-5)
         if "blankholder" in s["friction_zones"]:
             assert float(rows[model]["mu_blankholder"]) == pytest.approx(
-                s["friction_zones"]["blankholder"]["mu_mean"], rel=1e-5)
+                s["friction_zones"]["blankholder"]["mean_mu"], rel=1e-5)
 
 
 @pytest.fixture(scope="module")
@@ -72,8 +72,8 @@ def runs(tmp_path_factory):
 @pytest.mark.slow
 def test_table_friction_zones_at_10kN(runs):
     z = runs["table10"][0]["friction_zones"]
-    flange = [z["die_flat"]["mu_mean"], z["blankholder"]["mu_mean"]]
-    shoulder = z["die_shoulder"]["mu_mean"]
+    flange = [z["die_flat"]["mean_mu"], z["blankholder"]["mean_mu"]]
+    shoulder = z["die_shoulder"]["mean_mu"]
     assert all(0.13 <= mu <= 0.22 for mu in flange), flange          # thesis about 0.17
     assert 0.08 <= shoulder <= 0.15, shoulder                          # thesis 0.11-0.12
     assert shoulder < min(flange)
@@ -82,9 +82,9 @@ def test_table_friction_zones_at_10kN(runs):
 @pytest.mark.slow
 def test_higher_blankholder_force_lowers_flange_friction(runs):
     z10, z25 = runs["table10"][0]["friction_zones"], runs["table25"][0]["friction_zones"]
-    assert z25["die_flat"]["p_nom_mean_MPa"] > z10["die_flat"]["p_nom_mean_MPa"]
-    assert z25["die_flat"]["mu_mean"] < z10["die_flat"]["mu_mean"]
-    assert z25["blankholder"]["mu_mean"] < z10["blankholder"]["mu_mean"]
+    assert z25["die_flat"]["mean_p_nom_MPa"] > z10["die_flat"]["mean_p_nom_MPa"]
+    assert z25["die_flat"]["mean_mu"] < z10["die_flat"]["mean_mu"]
+    assert z25["blankholder"]["mean_mu"] < z10["blankholder"]["mean_mu"]
 
 
 @pytest.mark.slow
@@ -101,7 +101,7 @@ def test_mixed_at_0_6_g_m2_is_starved_and_equals_the_table(runs):
     assert np.allclose(h_m["punch_force_N"], h_t["punch_force_N"], rtol=1e-4, atol=1e-3)
     for zone, v in s_t["friction_zones"].items():
         # zone means over the few points in contact at the end: 1e-4 absolute in mu
-        assert s_m["friction_zones"][zone]["mu_mean"] == pytest.approx(v["mu_mean"], abs=1e-4)
+        assert s_m["friction_zones"][zone]["mean_mu"] == pytest.approx(v["mean_mu"], abs=1e-4)
     import meshio
 
     frames = output.read_pvd(out / "sheet.pvd")
@@ -133,4 +133,4 @@ def test_lubricant_pressure_builds_at_the_die_shoulder_with_2_g_m2(tmp_path):
     flange = (p_nom > 0.0) & (p_nom < 20.0)
     assert flange.sum() > 20 and np.all(p_lub[flange] < 0.1 * p_lub[peak])
     assert s20["steady_punch_force_N"] < s06["steady_punch_force_N"]
-    assert s20["friction_zones"]["die_shoulder"]["mu_mean"] < s06["friction_zones"]["die_shoulder"]["mu_mean"]
+    assert s20["friction_zones"]["die_shoulder"]["mean_mu"] < s06["friction_zones"]["die_shoulder"]["mean_mu"]

@@ -55,9 +55,11 @@ REGIME_MIXED = 2.0
 REGIME_STARVED = 3.0
 #: entries of ``counters``
 N_COUNTERS = 8
-COUNT_TABLE_PRESSURE_CLAMP = 0
-COUNT_TABLE_STRAIN_CLAMP = 1
-COUNT_PLUB_CAPPED = 2
+COUNT_TABLE_PRESSURE_CLAMP = 0   # table lookups with p above the pressure grid (extrapolation refused)
+COUNT_TABLE_STRAIN_CLAMP = 1     # table lookups with eps_eq outside the strain grid
+COUNT_PLUB_CAPPED = 2            # mixed: Reynolds pressure above p_nom, capped
+COUNT_TABLE_PRESSURE_LOW = 3     # table lookups with 0 < p below the grid (mu of the lowest pressure)
+COUNT_TABLE_LOOKUPS = 4          # table lookups with p > 0 (the base of the clamp fractions)
 
 _f1 = types.float64[::1]
 _f2 = types.float64[:, ::1]

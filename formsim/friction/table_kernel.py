@@ -6,8 +6,12 @@ nominal pressure and the plastic strain of each contact point. Here the interpol
 bilinear in (p [MPa], eps_eq [-]) of mu [-], alpha [-] (real contact area) and the mean pocket
 depth h [mm] (eq. 3.9); the pocket volume per nominal area (eq. 3.7) is h (1 - alpha), so it is
 not packed separately (one interpolation less per point and step). Inputs outside the grid
-are clamped to its edge *and counted* in ``counters[COUNT_TABLE_PRESSURE_CLAMP]`` /
-``counters[COUNT_TABLE_STRAIN_CLAMP]`` (once per contact point and call with p > 0).
+are clamped to its edge *and counted* (once per contact point and call with p > 0): pressures
+above the grid in ``counters[COUNT_TABLE_PRESSURE_CLAMP]``, pressures between 0 and the lowest
+grid pressure in ``counters[COUNT_TABLE_PRESSURE_LOW]`` (the edges of contact zones: friction
+at vanishing load is taken as that of the lowest tabulated pressure, 0.05 MPa), strains in
+``counters[COUNT_TABLE_STRAIN_CLAMP]``; ``counters[COUNT_TABLE_LOOKUPS]`` counts all lookups
+with p > 0, so that the run summary can state clamped fractions.
 
 Packed per-tool parameter row (float64, one row per tool, padded with zeros to the longest)::
 
@@ -27,7 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from formsim.friction.kernel import (COUNT_TABLE_PRESSURE_CLAMP, COUNT_TABLE_STRAIN_CLAMP,
+from formsim.friction.kernel import (COUNT_TABLE_LOOKUPS, COUNT_TABLE_PRESSURE_CLAMP,
+                                     COUNT_TABLE_PRESSURE_LOW, COUNT_TABLE_STRAIN_CLAMP,
                                      KERNEL_SIGNATURE, N_OUT, N_STATE, OUT_ALPHA, OUT_H, OUT_MU,
                                      OUT_REGIME, OUT_TAU_SOL, REGIME_BOUNDARY, FrictionSetup)
 from formsim.jit import njit
@@ -106,16 +111,22 @@ def table_lookup(row, p, eps, counters, cell_p, cell_e):
 
     Returns (mu [-], alpha [-], pocket depth h [mm], pressure cell, strain cell). cell_p,
     cell_e: the point's cells of the previous call (search start; store the returned ones).
-    A clamp of p (p > 0 outside the grid) adds 1 to counters[COUNT_TABLE_PRESSURE_CLAMP], of
-    eps to counters[COUNT_TABLE_STRAIN_CLAMP]; p <= 0 is evaluated at the lowest pressure,
-    uncounted.
+    Every call with p > 0 adds 1 to counters[COUNT_TABLE_LOOKUPS]; p above the grid adds 1 to
+    counters[COUNT_TABLE_PRESSURE_CLAMP], 0 < p below it to counters[COUNT_TABLE_PRESSURE_LOW],
+    eps outside its grid to counters[COUNT_TABLE_STRAIN_CLAMP]; p <= 0 (no load) is evaluated
+    at the lowest pressure, uncounted.
     """
     n_p = int(row[H_NP])
     n_e = int(row[H_NE])
     i, tp, outp = _locate(H_HEAD, n_p, row, p, cell_p)
     j, te, oute = _locate(H_HEAD + n_p, n_e, row, eps, cell_e)
-    if outp and p > 0.0:
-        counters[COUNT_TABLE_PRESSURE_CLAMP] += 1
+    if p > 0.0:
+        counters[COUNT_TABLE_LOOKUPS] += 1
+        if outp:
+            if p > row[H_HEAD + n_p - 1]:
+                counters[COUNT_TABLE_PRESSURE_CLAMP] += 1
+            else:
+                counters[COUNT_TABLE_PRESSURE_LOW] += 1
     if oute:
         counters[COUNT_TABLE_STRAIN_CLAMP] += 1
     size = n_p * n_e

@@ -34,7 +34,8 @@ import numpy as np
 from formsim import output
 from formsim.config import ConfigError, card_hash, load_card, to_dict
 from formsim.config.scenario import ScenarioCard
-from formsim.friction.kernel import (COUNT_PLUB_CAPPED, COUNT_TABLE_PRESSURE_CLAMP,
+from formsim.friction.kernel import (COUNT_PLUB_CAPPED, COUNT_TABLE_LOOKUPS,
+                                     COUNT_TABLE_PRESSURE_CLAMP, COUNT_TABLE_PRESSURE_LOW,
                                      COUNT_TABLE_STRAIN_CLAMP, OUT_ALPHA, OUT_H, OUT_MU,
                                      OUT_P_LUB, OUT_REGIME, REGIME_MIXED)
 from formsim.solver.shell import EL_T, PT_EPS_P, PT_SXX
@@ -50,6 +51,7 @@ BOUNDS = {
     "kinetic_to_internal": 0.05,      # during the draw, after the punch ramp
     "penetration_to_thickness": 0.02,
     "added_mass_fraction": 0.05,
+    "table_low_pressure_fraction": 0.01,   # of the table lookups: friction of 0.05 MPa used below it
 }
 
 HISTORY_COLUMNS = ("time_s", "time_sim_s", "step", "punch_displacement_mm", "punch_force_N",
@@ -196,9 +198,9 @@ def friction_zones(run: TophatRun) -> dict[str, dict]:
                     best, zone = dist, zones[int(seg[k, SEG_ZONE])]
             acc.setdefault(zone, []).append((s.fout[face, i, OUT_MU], s.p_nom[face, i],
                                              s.fout[face, i, OUT_P_LUB]))
-    return {z: {"mu_mean": float(np.mean([a for a, _, _ in v])),
-                "p_nom_mean_MPa": float(np.mean([b for _, b, _ in v])),
-                "p_lub_mean_MPa": float(np.mean([c for _, _, c in v])), "points": len(v)}
+    return {z: {"mean_mu": float(np.mean([a for a, _, _ in v])),
+                "mean_p_nom_MPa": float(np.mean([b for _, b, _ in v])),
+                "mean_p_lub_MPa": float(np.mean([c for _, _, c in v])), "points": len(v)}
             for z, v in sorted(acc.items())}
 
 
@@ -374,7 +376,9 @@ def _summary(run: TophatRun, tr: _Trackers, status: str, out: Path) -> dict:
                                 if tr.contact_samples else 0.0),
         "counters": {"table_pressure_clamps": int(counters[COUNT_TABLE_PRESSURE_CLAMP]),
                      "table_strain_clamps": int(counters[COUNT_TABLE_STRAIN_CLAMP]),
-                     "p_lub_capped": int(counters[COUNT_PLUB_CAPPED])},
+                     "p_lub_capped": int(counters[COUNT_PLUB_CAPPED]),
+                     "table_low_pressure_clamps": int(counters[COUNT_TABLE_PRESSURE_LOW]),
+                     "table_lookups": int(counters[COUNT_TABLE_LOOKUPS])},
         "time_step_s": sim.dt,
         "speed_scale": card.numerics.speed_scale,
         "punch_speed_sim_mm_s": run.punch_speed_sim_mm_s,
@@ -399,9 +403,17 @@ def _warnings(s: dict) -> list[str]:
     if s["added_mass_fraction"] > BOUNDS["added_mass_fraction"]:
         w.append(f"mass scaling added {s['added_mass_fraction']:.3g} of the mass "
                  f"(bound {BOUNDS['added_mass_fraction']})")
-    for key, value in s["counters"].items():
-        if value:
-            w.append(f"friction kernel counter {key} = {value} (table range or p_lub cap reached)")
+    c = s["counters"]
+    for key in ("table_pressure_clamps", "table_strain_clamps", "p_lub_capped"):
+        if c.get(key):
+            w.append(f"friction kernel counter {key} = {c[key]} of {c.get('table_lookups', 0)} "
+                     "table lookups (table range or p_lub cap reached)")
+    low = c.get("table_low_pressure_clamps", 0)
+    if low and low > BOUNDS["table_low_pressure_fraction"] * max(c.get("table_lookups", 0), 1):
+        w.append(f"friction kernel counter table_low_pressure_clamps = {low} of "
+                 f"{c['table_lookups']} table lookups (more than "
+                 f"{BOUNDS['table_low_pressure_fraction']:.0%}): friction at contact pressures "
+                 "below the table's lowest pressure is taken from that pressure")
     if s["status"] == "nonfinite":
         w.append("NaN/inf in the solution: run stopped, last good state written "
                  "(lower numerics.dt_safety or numerics.speed_scale)")
