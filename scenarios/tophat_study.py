@@ -8,7 +8,9 @@
    2.0 g/m^2} x punch speed 20 / 50 mm/s, stroke shortened to ``--stroke`` (the punch force is
    steady after about 12 mm; steady force = mean over the last third of the stroke).
 2. ``tophat_study_fine.toml`` (sweep, 0.5 mm elements, 25 kN): the mixed runs again on a mesh
-   that resolves the die-shoulder contact (see that card), stroke ``--fine-stroke``.
+   that resolves the die-shoulder contact (see that card), stroke ``--fine-stroke``, plus the
+   20 / 50 mm/s pair with a rate-independent sheet (``models/dc06_rate_independent.toml``) that
+   separates the lubricant's speed effect from the material's rate hardening.
 3. The table run at 25 kN, 20 mm/s to ``--map-stroke`` (55 mm) for the friction map (Fig. 5.3).
 4. The Coulomb fit: mu whose steady force equals the table model's at 10 kN, 20 mm/s (secant,
    :func:`formsim.compare.fit_coulomb`), then that mu at 17.5 and 25 kN.
@@ -189,6 +191,15 @@ def findings(rows: list[dict], fit: dict | None) -> list[dict]:
         check("50 mm/s below 20 mm/s (N6130 2.0 g/m^2): forces [N], rel. diff",
               [f20["steady_punch_force_N"], f20s["steady_punch_force_N"], d], ok,
               f"die-shoulder mu {f20['mu_die_shoulder']:.4f} vs {f20s['mu_die_shoulder']:.4f}")
+    r20, r50 = (pick(rows, f"mixed_n6130_2.0_{v}_rate_independent", 25.0, "fine") for v in ("v20", "v50"))
+    if r20 and r50:
+        d, ok = lower(r50, r20)
+        hard = (f20["steady_punch_force_N"] / r50["steady_punch_force_N"] - 1.0) if f20 else math.nan
+        check("50 mm/s below 20 mm/s with a rate-independent sheet (sigma_v0 = 0, the lubricant's "
+              "speed effect alone): forces [N], rel. diff",
+              [r50["steady_punch_force_N"], r20["steady_punch_force_N"], d], ok,
+              f"die-shoulder mu {r50['mu_die_shoulder']:.4f} vs {r20['mu_die_shoulder']:.4f}; "
+              f"rate hardening at 50 mm/s raises the force by {hard:+.2%}")
     if fit:
         adv = {bhf: pick(rows, "table_v20", bhf)["steady_punch_force_N"] for bhf in BHF_KN}
         err = {bhf: fit["forces_N"][bhf] / adv[bhf] - 1.0 for bhf in BHF_KN}

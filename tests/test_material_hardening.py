@@ -81,3 +81,15 @@ def test_broadcasting(dc06):
     assert out.shape == (4, 3)
     assert out[2, 1] == dc06.hardening.flow_stress(np.linspace(0, 0.5, 4)[2], 1.0)
     assert np.ndim(dc06.hardening.flow_stress(0.1, 1.0)) == 0
+
+
+def test_rate_independent_card_is_dc06_without_the_dynamic_term(dc06):
+    """models/dc06_rate_independent.toml (the study's 20 / 50 mm/s control pair): the static
+    part of DC06 at every rate, and otherwise the same card."""
+    ri = load_material(ROOT / "models" / "dc06_rate_independent.toml")
+    for eps in (0.0, 0.05, 0.3):
+        static = dc06.hardening.flow_stress(eps, 0.0)
+        for rate in (1e-3, 1.0, 100.0):
+            assert ri.hardening.flow_stress(eps, rate) == pytest.approx(static, rel=1e-12)
+        assert dc06.hardening.flow_stress(eps, 1.0) > static
+    assert (ri.E_MPa, ri.nu, ri.density_t_mm3, ri.thickness_mm) == (dc06.E_MPa, dc06.nu, dc06.density_t_mm3, dc06.thickness_mm)
