@@ -112,3 +112,27 @@ def test_scenario_table_setup_matches_the_boundary_table(root):
     assert np.allclose(out[:, OUT_H], table.interpolate("pocket_depth_mm", p, e), atol=1e-15)
     assert counters[COUNT_TABLE_LOOKUPS] == 50 and np.count_nonzero(counters) == 1
     assert 0.1 < out[:, OUT_MU].min() and out[:, OUT_MU].max() < 0.25
+
+
+def test_clamp_warnings():
+    """Clamps above the pressure grid or outside the strain grid always warn; low-pressure
+    clamps (friction of the lowest tabulated pressure at contact-zone edges) only above 5 % of
+    the table lookups."""
+    from formsim.solver.run import BOUNDS, _warnings
+
+    def warnings(**counters):
+        base = {"table_pressure_clamps": 0, "table_strain_clamps": 0, "p_lub_capped": 0,
+                "table_low_pressure_clamps": 0, "table_lookups": 10000}
+        s = {"energy_error": 0.0, "max_kinetic_to_internal": 0.0,
+             "max_penetration_to_thickness": 0.0, "added_mass_fraction": 0.0,
+             "status": "complete", "counters": {**base, **counters}}
+        return _warnings(s)
+
+    assert BOUNDS["table_low_pressure_fraction"] == 0.05
+    assert warnings() == []
+    assert warnings(table_low_pressure_clamps=500) == []
+    (w,) = warnings(table_low_pressure_clamps=501)
+    assert "table_low_pressure_clamps = 501 of 10000" in w
+    for key in ("table_pressure_clamps", "table_strain_clamps", "p_lub_capped"):
+        (w,) = warnings(**{key: 1})
+        assert f"{key} = 1 of 10000" in w

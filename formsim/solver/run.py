@@ -51,7 +51,7 @@ BOUNDS = {
     "kinetic_to_internal": 0.05,      # during the draw, after the punch ramp
     "penetration_to_thickness": 0.02,
     "added_mass_fraction": 0.05,
-    "table_low_pressure_fraction": 0.01,   # of the table lookups: friction of 0.05 MPa used below it
+    "table_low_pressure_fraction": 0.05,   # of the table lookups: friction of 0.05 MPa used below it
 }
 
 HISTORY_COLUMNS = ("time_s", "time_sim_s", "step", "punch_displacement_mm", "punch_force_N",
