@@ -194,12 +194,16 @@ def findings(rows: list[dict], fit: dict | None) -> list[dict]:
     r20, r50 = (pick(rows, f"mixed_n6130_2.0_{v}_rate_independent", 25.0, "fine") for v in ("v20", "v50"))
     if r20 and r50:
         d, ok = lower(r50, r20)
-        hard = (f20["steady_punch_force_N"] / r50["steady_punch_force_N"] - 1.0) if f20 else math.nan
+        # rate hardening's own share of the 20 -> 50 mm/s change: the Bergstrom-van Liempt pair's
+        # force ratio over the rate-independent pair's
+        hard = ((f20["steady_punch_force_N"] / f20s["steady_punch_force_N"])
+                / (r50["steady_punch_force_N"] / r20["steady_punch_force_N"]) - 1.0
+                if f20 and f20s else math.nan)
         check("50 mm/s below 20 mm/s with a rate-independent sheet (sigma_v0 = 0, the lubricant's "
               "speed effect alone): forces [N], rel. diff",
               [r50["steady_punch_force_N"], r20["steady_punch_force_N"], d], ok,
               f"die-shoulder mu {r50['mu_die_shoulder']:.4f} vs {r20['mu_die_shoulder']:.4f}; "
-              f"rate hardening at 50 mm/s raises the force by {hard:+.2%}")
+              f"rate hardening alone changes the 50 mm/s force by {hard:+.2%} against 20 mm/s")
     if fit:
         adv = {bhf: pick(rows, "table_v20", bhf)["steady_punch_force_N"] for bhf in BHF_KN}
         err = {bhf: fit["forces_N"][bhf] / adv[bhf] - 1.0 for bhf in BHF_KN}
