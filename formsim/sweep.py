@@ -8,9 +8,13 @@ default (one single-threaded worker process per core, on 127.0.0.1) or an existi
 finished variant, so it is valid at any moment.
 
 Resume: a variant folder whose ``summary.json`` says ``"complete": true`` and whose
-``variant.json`` records the same overrides and the same base scenario file (SHA-256) is not run
-again; failed, interrupted and changed variants are rerun from the start. A failing variant is
-recorded (status ``failed`` and a one-line error) and the others go on.
+``variant.json`` records the same variant, overrides and base scenario contents (SHA-256; not its
+path, so a sweep folder can move between machines) is not run again. An unfinished variant of
+the same record that left a checkpoint (every few frames and on SIGINT/SIGTERM,
+:mod:`formsim.solver.run`) continues from it (``run_scenario(..., resume=True)``,
+``"resumed": true`` in its ``variant.json``); one whose checkpoint is refused (corrupt, or for
+other settings) and changed variants are rerun from the start. A failing variant is recorded
+(status ``failed`` and a one-line error) and the others go on.
 
 Friction tables: before the variants run, the tables of the tribosystems used by ``table`` and
 ``mixed`` variants are taken from the disk cache or built on the same dask client (one task
@@ -163,14 +167,26 @@ def prepare_friction_tables(client: Client, cards: Iterable[Any]) -> list[str]:
 
 
 def _run_variant(run: RunFunction | None, scenario: str, folder: str,
-                 overrides: list[tuple[str, Any]], record: dict) -> dict:
-    """Worker task: run one variant in ``folder`` and report (never raises for a failed run)."""
+                 overrides: list[tuple[str, Any]], record: dict, resume: bool = False) -> dict:
+    """Worker task: run one variant in ``folder`` and report (never raises for a failed run).
+
+    resume: continue from the folder's checkpoint; a checkpoint the run refuses (ConfigError:
+    corrupt or written for other settings) is dropped and the variant runs from the start."""
     folder_path = Path(folder)
     folder_path.mkdir(parents=True, exist_ok=True)
+    record = {**record, "resumed": resume}
     write_summary(folder_path / "variant.json", {**record, "status": "running", "pid": os.getpid()})
     start, cpu_start = time.perf_counter(), time.process_time()
+    runner = run or _default_run()
     try:
-        summary = (run or _default_run())(scenario, folder_path, overrides, progress=False)
+        summary = None
+        if resume:
+            try:
+                summary = runner(scenario, folder_path, overrides, progress=False, resume=True)
+            except ConfigError:
+                record["resumed"] = False
+        if summary is None:
+            summary = runner(scenario, folder_path, overrides, progress=False)
         ok = bool(summary.get("complete"))
         status, error = ("ok", "") if ok else ("failed", "run ended without completing (complete = false)")
     except Exception as exc:  # one variant's failure must not stop the sweep; it is recorded
@@ -191,15 +207,25 @@ def _numba_cache_dir() -> str:
     return folder or NUMBA_DEFAULT_CACHE
 
 
+def _same_record(stored: dict | None, record: dict) -> bool:
+    """Whether a stored variant.json is for the same variant (the scenario path may differ)."""
+    return bool(stored) and all(stored.get(k) == v for k, v in record.items() if k != "scenario")
+
+
 def _is_complete(folder: Path, record: dict) -> dict | None:
     """The summary of a finished run with the same record, else None."""
     summary = read_summary(folder / "summary.json")
     stored = read_summary(folder / "variant.json")
-    if not summary or summary.get("complete") is not True or not stored:
+    if not (summary and stored) or summary.get("complete") is not True or stored.get("status") != "ok":
         return None
-    if stored.get("status") != "ok" or any(stored.get(k) != v for k, v in record.items()):
-        return None
-    return summary
+    return summary if _same_record(stored, record) else None
+
+
+def _can_resume(folder: Path, record: dict) -> bool:
+    """An unfinished run of the same record left a checkpoint in ``folder``."""
+    from formsim.solver.run import CHECKPOINT
+
+    return (folder / CHECKPOINT).exists() and _same_record(read_summary(folder / "variant.json"), record)
 
 
 def _zone_mu(summary: dict) -> dict[str, float]:
@@ -416,6 +442,7 @@ def run_sweep(card_path: str | Path, out_dir: str | Path, *, overrides: Iterable
                 futures = {}
                 for v, full, record, _ in pending:
                     fut = client.submit(_run_variant, run, scenario, str(out / v.name), full, record,
+                                        _can_resume(out / v.name, record),
                                         key=f"formsim-variant-{v.name}-{os.urandom(4).hex()}",
                                         pure=False, priority=len(variants) - v.index)
                     futures[fut] = v

@@ -220,6 +220,42 @@ def test_sweep_rows_equal_direct_runs_and_a_failure_is_isolated(tmp_path, cluste
     assert edited["skipped"] == 0
 
 
+def test_moved_sweep_folder_resumes_and_refused_checkpoints_run_from_the_start(tmp_path, cluster):
+    """Resume keys on the scenario's contents, not its path: a sweep copied elsewhere skips its
+    finished variants. An unfinished variant with a checkpoint is resumed; if the run refuses
+    the checkpoint (ConfigError) it runs from the start and is recorded as not resumed."""
+    import shutil
+
+    (tmp_path / "a").mkdir()
+    card = write_card(tmp_path / "a", GRID)
+    res = run_sweep(card, tmp_path / "a" / "out", scheduler=cluster.scheduler_address, run=fake_run,
+                    validate=None, progress=False)
+    assert res["ok"] == 4
+    shutil.copytree(tmp_path / "a", tmp_path / "b")
+    moved = run_sweep(tmp_path / "b" / "sweep.toml", tmp_path / "b" / "out",
+                      scheduler=cluster.scheduler_address, run=fake_run, validate=None, progress=False)
+    assert (moved["skipped"], moved["ok"]) == (4, 4)
+
+    out = tmp_path / "b" / "out"
+    good, bad = res["variants"][0].name, res["variants"][1].name
+    for name in (good, bad):
+        (out / name / "summary.json").unlink()
+        (out / name / "checkpoint.npz").write_bytes(b"fake")
+    write_summary(out / bad / "variant.json", {**read_summary(out / bad / "variant.json"), "status": "running"})
+
+    def resumable(scenario, folder, overrides, progress=False, resume=False):
+        if resume and Path(folder).name == bad:
+            raise ConfigError(Path(folder) / "checkpoint.npz", "", "", "checkpoint is corrupted")
+        return fake_run(scenario, folder, overrides, progress)
+
+    again = run_sweep(tmp_path / "b" / "sweep.toml", out, workers=1, run=resumable, validate=None,
+                      progress=False)
+    assert (again["skipped"], again["ok"]) == (2, 4)
+    assert read_summary(out / good / "variant.json")["resumed"] is True
+    assert read_summary(out / bad / "variant.json")["resumed"] is False
+    assert attempts(out / bad) == 2 and attempts(out / good) == 2
+
+
 def test_killed_sweep_resumes_with_only_the_missing_variants(tmp_path, cluster):
     card = write_card(tmp_path, """
         [grid.process]
@@ -380,10 +416,15 @@ def test_tophat_bhf_sweep_card_is_valid_for_the_scenario(root):
     assert bhf == [10.0, 17.5, 25.0] and amounts == [0.6, 2.0]
 
 
-def test_sigterm_stops_the_sweep_cleanly(tmp_path):
+def test_sigterm_stops_the_sweep_cleanly_and_a_rerun_resumes_from_checkpoints(tmp_path):
     """SIGTERM to `formsim sweep`: workers stop, sweep_summary.csv and sweep.json are written,
-    exit status 130; the unfinished variants are listed as not finished."""
-    long = [s for s in QUICK if not s.startswith("process.stroke_mm")] + ["process.stroke_mm=40.0"]
+    exit status 130; the unfinished variants are listed as not finished. Rerunning the sweep
+    continues each variant from its checkpoint and gives the history of an uninterrupted run."""
+    # long enough (about 8 s a variant) to be still running when the signal arrives; a
+    # checkpoint every frame so that there is one to resume from
+    long = [s for s in QUICK if not s.startswith(("process.stroke_mm", "sheet.element_length_mm"))] + [
+        "process.stroke_mm=40.0", "sheet.element_length_mm=1.5", "output.frames=50",
+        "output.checkpoint_every_frames=1"]
     card = tmp_path / "quick.toml"
     card.write_text('kind = "sweep"\n[sweep]\nname = "quick"\n'
                     f'scenario = "{ROOT / "scenarios" / "tophat.toml"}"\n'
@@ -395,9 +436,9 @@ def test_sigterm_stops_the_sweep_cleanly(tmp_path):
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         deadline = time.monotonic() + 120
-        while not list(out.glob("*/history.csv")):
-            assert proc.poll() is None and time.monotonic() < deadline, "no variant started"
-            time.sleep(0.2)
+        while not list(out.glob("*/checkpoint.npz")):
+            assert proc.poll() is None and time.monotonic() < deadline, "no variant checkpointed"
+            time.sleep(0.1)
         proc.send_signal(signal.SIGTERM)
         _, stderr = proc.communicate(timeout=60)
     finally:
@@ -410,6 +451,20 @@ def test_sigterm_stops_the_sweep_cleanly(tmp_path):
     assert [r["status"] for r in rows] == ["failed", "failed"]
     assert all(r["error"] == "not finished (sweep interrupted)" for r in rows)
     assert read_summary(out / "sweep.json")["failed"] == 2
+
+    from formsim.solver import run_scenario
+    checkpointed = [d for d in sorted(out.iterdir()) if (d / "checkpoint.npz").exists()
+                    and not (read_summary(d / "summary.json") or {}).get("complete")]
+    assert checkpointed, [sorted(p.name for p in d.iterdir()) for d in out.iterdir() if d.is_dir()]
+    res = run_sweep(card, out, workers=2, progress=False)
+    assert (res["ok"], res["failed"]) == (2, 0)
+    for d in checkpointed:
+        record = read_summary(d / "variant.json")
+        assert record["resumed"] is True and record["status"] == "ok"
+        direct = tmp_path / "direct" / d.name
+        run_scenario(ROOT / "scenarios" / "tophat.toml", direct,
+                     [tuple(o) for o in record["overrides"]], progress=False)
+        assert (d / "history.csv").read_bytes() == (direct / "history.csv").read_bytes()
 
 
 def test_friction_tables_are_built_once_on_the_sweep_cluster(tmp_path, monkeypatch):
