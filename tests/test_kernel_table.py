@@ -125,7 +125,8 @@ def test_clamp_warnings():
                 "table_low_pressure_clamps": 0, "table_lookups": 10000}
         s = {"energy_error": 0.0, "max_kinetic_to_internal": 0.0,
              "max_penetration_to_thickness": 0.0, "added_mass_fraction": 0.0,
-             "status": "complete", "counters": {**base, **counters}}
+             "status": "complete", "counters": {**base, **counters}, "friction_model": "table",
+             "max_p_lub_MPa": 0.0, "unstarved_fraction": 0.0}
         return _warnings(s)
 
     assert BOUNDS["table_low_pressure_fraction"] == 0.05

@@ -94,10 +94,12 @@ def test_mixed_at_0_6_g_m2_is_starved_and_equals_the_table(runs):
     pockets are shallower than the applied 0.67 um: no zone forms there (p_lub = 0), only the
     Couette shear of their film adds to the friction. The explicit dynamics carry that small
     difference into the contact state (measured: 2e-5 of the punch force at 16 mm), so the
-    tolerance is 1e-4: 30 times below the run-to-run noise floor of the study (0.29 % for a 1 %
-    smaller time step) and 50 times below the smallest lubrication effect (0.5 %)."""
+    tolerance is 1e-4: below the run-to-run noise floor of the study (3.7e-4 for a 1 % smaller
+    time step) and 30 times below the smallest lubrication effect (0.32 %). Those few filled
+    points do not raise the coarse-mesh lubrication warning (they are 0.2 % of the contact)."""
     s_t, h_t, _ = runs["table10"]
     s_m, h_m, out = runs["mixed10"]
+    assert s_m["warnings"] == []
     assert np.allclose(h_m["punch_force_N"], h_t["punch_force_N"], rtol=1e-4, atol=1e-3)
     for zone, v in s_t["friction_zones"].items():
         # zone means over the few points in contact at the end: 1e-4 absolute in mu
@@ -134,3 +136,16 @@ def test_lubricant_pressure_builds_at_the_die_shoulder_with_2_g_m2(tmp_path):
     assert flange.sum() > 20 and np.all(p_lub[flange] < 0.1 * p_lub[peak])
     assert s20["steady_punch_force_N"] < s06["steady_punch_force_N"]
     assert s20["friction_zones"]["die_shoulder"]["mean_mu"] < s06["friction_zones"]["die_shoulder"]["mean_mu"]
+    c = s20["counters"]
+    assert 0 < c["lubricated_nodes_unresolved"] < 0.6 * c["lubricated_nodes"]
+    assert not any("too short for a lubricant pressure" in w for w in s20["warnings"])
+
+
+def test_coarse_mesh_lubrication_is_flagged(tmp_path):
+    """2.0 g/m^2 on the default 1.25 mm mesh: the filled pockets sit in contact zones of one or
+    two nodes (no interior node, p_lub = 0 there), and the run says so with a warning."""
+    s, _, _ = run(tmp_path, "coarse", "mixed", "lubricant.amount_g_m2=2.0", "process.stroke_mm=14.0",
+                  "process.blankholder_force_kN=25.0")
+    c = s["counters"]
+    assert c["lubricated_nodes_unresolved"] > 0.6 * c["lubricated_nodes"] > 0
+    assert any("too short for a lubricant pressure" in w for w in s["warnings"])

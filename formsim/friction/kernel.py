@@ -60,6 +60,8 @@ COUNT_TABLE_STRAIN_CLAMP = 1     # table lookups with eps_eq outside the strain 
 COUNT_PLUB_CAPPED = 2            # mixed: Reynolds pressure above p_nom, capped
 COUNT_TABLE_PRESSURE_LOW = 3     # table lookups with 0 < p below the grid (mu of the lowest pressure)
 COUNT_TABLE_LOOKUPS = 4          # table lookups with p > 0 (the base of the clamp fractions)
+COUNT_LUB_NODES = 5              # mixed: lubricated contact nodes per Reynolds solve, summed
+COUNT_LUB_UNRESOLVED = 6         # of those, in zones of 1 or 2 nodes (no interior node: p_lub = 0)
 
 _f1 = types.float64[::1]
 _f2 = types.float64[:, ::1]

@@ -11,7 +11,9 @@ previous increment's film h^{n-1}, sliding speeds and lubricant pressure (sectio
    contact, has pockets (h^{n-1} > 0) and is not starved: h^{n-1} <= h_applied (section 3.3.2,
    h_applied = amount / density of the lubricant card). p_lub is clipped to [0, p_nom]; a node
    where the Reynolds pressure (or the held value) exceeds p_nom adds 1 to
-   ``counters[COUNT_PLUB_CAPPED]``. Lubricant shear tau_lub = |tau_1| (eq. 3.4, 3.10).
+   ``counters[COUNT_PLUB_CAPPED]``. Every solve adds its lubricated nodes to
+   ``counters[COUNT_LUB_NODES]`` and those in zones of one or two nodes (no interior node, so
+   p_lub = 0: the mesh does not resolve the zone) to ``counters[COUNT_LUB_UNRESOLVED]``. Lubricant shear tau_lub = |tau_1| (eq. 3.4, 3.10).
 2. p_sol = p_nom - p_lub; the boundary model (the tool's friction table, bilinear in (p_sol,
    eps_eq), :func:`formsim.friction.table_kernel.table_lookup`) gives mu_b, alpha and the
    pocket depth; tau_sol = mu_b p_sol.
@@ -46,7 +48,8 @@ from typing import Any
 
 import numpy as np
 
-from formsim.friction.kernel import (COUNT_PLUB_CAPPED, KERNEL_SIGNATURE, N_OUT, N_STATE,
+from formsim.friction.kernel import (COUNT_LUB_NODES, COUNT_LUB_UNRESOLVED, COUNT_PLUB_CAPPED,
+                                     KERNEL_SIGNATURE, N_OUT, N_STATE,
                                      OUT_ALPHA, OUT_H, OUT_MU, OUT_P_LUB, OUT_REGIME, OUT_TAU_LUB,
                                      OUT_TAU_SOL, REGIME_BOUNDARY, REGIME_MIXED, REGIME_STARVED,
                                      FrictionSetup)
@@ -121,6 +124,9 @@ def mixed_kernel(p_nom, eps_eq, v_slide, s_coord, tool_id, dt_phys, params, stat
             j = i
             while j + 1 < n and active[j + 1] != 0 and tool_id[j + 1] == k:
                 j += 1
+            counters[COUNT_LUB_NODES] += j - i + 1
+            if j < i + 2:
+                counters[COUNT_LUB_UNRESOLVED] += j - i + 1
             if j > i:
                 if params[k, H_SQUEEZE] != 0.0:
                     for m in range(i, j + 1):

@@ -34,10 +34,11 @@ import numpy as np
 from formsim import output
 from formsim.config import ConfigError, card_hash, load_card, to_dict
 from formsim.config.scenario import ScenarioCard
-from formsim.friction.kernel import (COUNT_PLUB_CAPPED, COUNT_TABLE_LOOKUPS,
+from formsim.friction.kernel import (COUNT_LUB_NODES, COUNT_LUB_UNRESOLVED, COUNT_PLUB_CAPPED,
+                                     COUNT_TABLE_LOOKUPS,
                                      COUNT_TABLE_PRESSURE_CLAMP, COUNT_TABLE_PRESSURE_LOW,
                                      COUNT_TABLE_STRAIN_CLAMP, OUT_ALPHA, OUT_H, OUT_MU,
-                                     OUT_P_LUB, OUT_REGIME, REGIME_MIXED)
+                                     OUT_P_LUB, OUT_REGIME, REGIME_MIXED, REGIME_STARVED)
 from formsim.solver.shell import EL_T, PT_EPS_P, PT_SXX
 from formsim.solver.state import (EN_CONTACT, EN_DAMPING, EN_EXTERNAL, EN_FRICTION, EN_INTERNAL,
                                   EN_KINETIC, MON_MAX_PEN, STATUS_NONFINITE, STATUS_STROKE_DONE,
@@ -52,6 +53,12 @@ BOUNDS = {
     "penetration_to_thickness": 0.02,
     "added_mass_fraction": 0.05,
     "table_low_pressure_fraction": 0.05,   # of the table lookups: friction of 0.05 MPa used below it
+    # mixed friction: warn when more than this share of the lubricated (pocket-filled) contact
+    # nodes sit in zones of one or two nodes (2.0 g/m^2 at 25 kN: 74 % on the 1.25 mm mesh, 47 %
+    # on 0.5 mm) and the lubricated nodes are at least the second share of the contact lookups
+    # (0.6 g/m^2, starved: 0.2 %; 2.0 g/m^2: 4.4 %)
+    "unresolved_lubrication_fraction": 0.6,
+    "lubricated_lookup_fraction": 0.01,
 }
 
 HISTORY_COLUMNS = ("time_s", "time_sim_s", "step", "punch_displacement_mm", "punch_force_N",
@@ -84,6 +91,7 @@ class _Trackers:
     max_p_lub_MPa: float = 0.0        # sampled at every history row
     contact_samples: int = 0          # contact points summed over the history rows
     lubricated_samples: int = 0       # of those, in the mixed regime (p_lub carried)
+    unstarved_samples: int = 0        # of those, not starved (mixed model: pockets filled)
 
 
 @dataclass
@@ -336,7 +344,9 @@ def _track_lubrication(state: State, tr: _Trackers) -> None:
     """Running maximum of p_lub [MPa] and the counts behind the lubricated fraction."""
     tr.max_p_lub_MPa = max(tr.max_p_lub_MPa, float(state.fout[:, :, OUT_P_LUB].max()))
     tr.contact_samples += int(np.count_nonzero(state.tool_id >= 0))
-    tr.lubricated_samples += int(np.count_nonzero(state.fout[:, :, OUT_REGIME] == REGIME_MIXED))
+    regime = state.fout[:, :, OUT_REGIME]
+    tr.lubricated_samples += int(np.count_nonzero(regime == REGIME_MIXED))
+    tr.unstarved_samples += int(np.count_nonzero((state.tool_id >= 0) & (regime != REGIME_STARVED)))
 
 
 def _summary(run: TophatRun, tr: _Trackers, status: str, out: Path) -> dict:
@@ -374,11 +384,15 @@ def _summary(run: TophatRun, tr: _Trackers, status: str, out: Path) -> dict:
         "max_p_lub_MPa": tr.max_p_lub_MPa,
         "lubricated_fraction": (tr.lubricated_samples / tr.contact_samples
                                 if tr.contact_samples else 0.0),
+        "unstarved_fraction": (tr.unstarved_samples / tr.contact_samples
+                               if tr.contact_samples else 0.0),
         "counters": {"table_pressure_clamps": int(counters[COUNT_TABLE_PRESSURE_CLAMP]),
                      "table_strain_clamps": int(counters[COUNT_TABLE_STRAIN_CLAMP]),
                      "p_lub_capped": int(counters[COUNT_PLUB_CAPPED]),
                      "table_low_pressure_clamps": int(counters[COUNT_TABLE_PRESSURE_LOW]),
-                     "table_lookups": int(counters[COUNT_TABLE_LOOKUPS])},
+                     "table_lookups": int(counters[COUNT_TABLE_LOOKUPS]),
+                     "lubricated_nodes": int(counters[COUNT_LUB_NODES]),
+                     "lubricated_nodes_unresolved": int(counters[COUNT_LUB_UNRESOLVED])},
         "time_step_s": sim.dt,
         "speed_scale": card.numerics.speed_scale,
         "punch_speed_sim_mm_s": run.punch_speed_sim_mm_s,
@@ -414,6 +428,13 @@ def _warnings(s: dict) -> list[str]:
                  f"{c['table_lookups']} table lookups (more than "
                  f"{BOUNDS['table_low_pressure_fraction']:.0%}): friction at contact pressures "
                  "below the table's lowest pressure is taken from that pressure")
+    n_lub = c.get("lubricated_nodes", 0)
+    unresolved = c.get("lubricated_nodes_unresolved", 0)
+    if (n_lub > BOUNDS["lubricated_lookup_fraction"] * c.get("table_lookups", 0)
+            and unresolved > BOUNDS["unresolved_lubrication_fraction"] * n_lub):
+        w.append(f"mixed friction: {unresolved / n_lub:.0%} of the lubricated contact nodes were in "
+                 "zones of one or two nodes, too short for a lubricant pressure (refine "
+                 "sheet.element_length_mm; 0.5 mm resolves the 4 mm die shoulder)")
     if s["status"] == "nonfinite":
         w.append("NaN/inf in the solution: run stopped, last good state written "
                  "(lower numerics.dt_safety or numerics.speed_scale)")
