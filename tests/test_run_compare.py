@@ -37,6 +37,11 @@ def test_run_compare_writes_both_runs_and_lubrication_fields(tmp_path):
         assert contact.any()
         # real contact area and film exist exactly where there is contact
         assert np.all((last[f"alpha_{face}"][contact] > 0) & (last[f"alpha_{face}"][contact] <= 1))
+        # scheme 3.1 in the written fields: mu p_nom = tau_sol + (1 - alpha) tau_lub (eq. 3.11, 3.13)
+        np.testing.assert_allclose(
+            (last[f"mu_{face}"] * last[f"p_nom_{face}_MPa"])[contact],
+            (last[f"tau_sol_{face}_MPa"] + (1 - last[f"alpha_{face}"]) * last[f"tau_lub_{face}_MPa"])[contact],
+            rtol=1e-9, atol=1e-12)
         assert np.all(last[f"alpha_{face}"][~contact] == 0) and np.all(last[f"h_{face}_um"][~contact] == 0)
         assert np.all(last[f"h_{face}_um"][contact] > 0)
         assert np.all(last[f"p_lub_{face}_MPa"] <= last[f"p_nom_{face}_MPa"] + 1e-12)

@@ -71,6 +71,9 @@ def test_short_run_outputs_and_blankholder_load(tmp_path):
     # the friction kernel sees the physical sliding speed: the flange is drawn in on the die flat
     # at a fraction of the physical 20 mm/s punch speed (the simulation runs at 3500 mm/s)
     x, p_bottom = mesh.points[:n, 0], mesh.point_data["p_nom_bottom_MPa"][:n]
+    np.testing.assert_allclose(mesh.point_data["tau_sol_bottom_MPa"], 0.155 * mesh.point_data["p_nom_bottom_MPa"],
+                               rtol=1e-12)
+    assert np.all(mesh.point_data["tau_lub_bottom_MPa"] == 0.0)
     flat = (p_bottom > 0) & (x > 30.0)
     v = mesh.point_data["slip_speed_bottom_mm_s"][:n][flat]
     assert flat.sum() > 5 and np.all((v < -5.0) & (v > -20.0)) and np.ptp(v) < 0.5

@@ -38,7 +38,8 @@ from formsim.friction.kernel import (COUNT_LUB_NODES, COUNT_LUB_UNRESOLVED, COUN
                                      COUNT_TABLE_LOOKUPS,
                                      COUNT_TABLE_PRESSURE_CLAMP, COUNT_TABLE_PRESSURE_LOW,
                                      COUNT_TABLE_STRAIN_CLAMP, OUT_ALPHA, OUT_H, OUT_MU,
-                                     OUT_P_LUB, OUT_REGIME, REGIME_MIXED, REGIME_STARVED)
+                                     OUT_P_LUB, OUT_REGIME, OUT_TAU_LUB, OUT_TAU_SOL,
+                                     REGIME_MIXED, REGIME_STARVED)
 from formsim.solver.shell import EL_T, PT_EPS_P, PT_SXX
 from formsim.solver.state import (EN_CONTACT, EN_DAMPING, EN_EXTERNAL, EN_FRICTION, EN_INTERNAL,
                                   EN_KINETIC, MON_MAX_PEN, STATUS_NONFINITE, STATUS_STROKE_DONE,
@@ -71,7 +72,8 @@ SHEET_FIELDS = ("thickness_mm", "eps_eq_top", "eps_eq_bottom", "sigma_xx_top_MPa
                 "sigma_xx_bottom_MPa", "p_nom_top_MPa", "p_nom_bottom_MPa", "mu_top", "mu_bottom",
                 "slip_speed_top_mm_s", "slip_speed_bottom_mm_s", "p_lub_top_MPa",
                 "p_lub_bottom_MPa", "h_top_um", "h_bottom_um", "alpha_top", "alpha_bottom",
-                "regime_top", "regime_bottom", "s_mm")
+                "regime_top", "regime_bottom", "tau_sol_top_MPa", "tau_sol_bottom_MPa",
+                "tau_lub_top_MPa", "tau_lub_bottom_MPa", "s_mm")
 
 CHECKPOINT = "checkpoint.npz"
 EXIT_CODES = {"complete": 0, "max_steps": 0, "nonfinite": 1, "interrupted": 130}
@@ -143,6 +145,8 @@ def sheet_fields(run: TophatRun) -> dict[str, np.ndarray]:
         fields[f"h_{name}_um"] = 1e3 * s.fout[face, :, OUT_H]
         fields[f"alpha_{name}"] = s.fout[face, :, OUT_ALPHA].copy()
         fields[f"regime_{name}"] = s.fout[face, :, OUT_REGIME].copy()
+        fields[f"tau_sol_{name}_MPa"] = s.fout[face, :, OUT_TAU_SOL].copy()
+        fields[f"tau_lub_{name}_MPa"] = s.fout[face, :, OUT_TAU_LUB].copy()
     return fields
 
 
