@@ -5,6 +5,7 @@ Uses the boundary-lubrication model of the DC06 / EDT / ground-tool / N6130 trib
 test case.
 """
 import csv
+import json
 
 import numpy as np
 import pytest
@@ -84,7 +85,10 @@ def test_high_speed_limit_is_the_inlet_floor(response):
     """Where the curve goes (the thesis' 0.04 is this floor for mu_b = 0.15): faster sliding
     approaches mu_b(p_in) p_in ln(p_out/p_in) / (p_out - p_in) from above, the asperity pressure
     away from the outlet tends to p_in, and the lubricant shear stays a small part of mu at 1500 mm/s."""
+    from formsim.lubrication.stribeck import inlet_floor_mu
+
     floor = inlet_floor(response)
+    assert inlet_floor_mu(response, 5.0, 50.0) == pytest.approx(floor, rel=1e-12)
     rs = [solve_mixed(response, v, ETA) for v in (300.0, 1500.0, 5000.0)]
     excess = [r.mu_mean - floor for r in rs]
     assert 0.0 < excess[2] < excess[1] < excess[0]
@@ -132,6 +136,8 @@ def test_cli_writes_curves(card, tmp_path):
     with open(out / "stribeck.csv") as f:
         rows = list(csv.DictReader(f))
     assert len(rows) == 4 and {"speed_mm_s", "L", "mu_mean"} <= set(rows[0])
+    summary = json.loads((out / "summary.json").read_text())
+    assert 0.0 < summary["mu_inlet_floor"] < float(rows[-1]["mu_mean"]) < float(rows[0]["mu_mean"])
     assert float(rows[0]["speed_mm_s"]) == pytest.approx(1.0) and float(rows[-1]["speed_mm_s"]) == pytest.approx(1500.0)
     assert float(rows[-1]["mu_mean"]) < float(rows[0]["mu_mean"])
     for name in ("stribeck_pressure.csv", "stribeck_length.csv", "profiles.csv", "summary.json",

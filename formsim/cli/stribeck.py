@@ -113,7 +113,8 @@ def run(tribo, settings, out_dir: Path) -> dict:
           "h_mm": float(h), "alpha_lub": float(a), "mu": float(m), "starved": int(sv)}
          for r in profiles for x, pn, pl, h, a, m, sv in zip(r.x_mm, r.p_nom_MPa, r.p_lub_MPa, r.h_mm,
                                                               r.alpha_lub, r.mu, r.starved)]))
-    _plots(out_dir, base, by_pressure, by_length, profiles)
+    _plots(out_dir, base, by_pressure, by_length, profiles,
+           st.inlet_floor_mu(response, settings.p_in_MPa, settings.p_out_MPa))
     everything = base + profiles + [r for rs in (*by_pressure.values(), *by_length.values()) for r in rs]
     failed = [(r.speed_mm_s, r.residual) for r in everything if not r.converged]
     summary = {
@@ -124,6 +125,7 @@ def run(tribo, settings, out_dir: Path) -> dict:
         "runs": len(everything), "not_converged": failed,
         "max_iterations": max(r.iterations for r in everything),
         "mu_boundary_limit": base[0].mu_mean, "mu_at_max_speed": base[-1].mu_mean,
+        "mu_inlet_floor": st.inlet_floor_mu(response, settings.p_in_MPa, settings.p_out_MPa),
         "transition_L_base": st.transition_L(base),
         "transition_L_by_dp_nom_MPa": {str(k): st.transition_L(v) for k, v in by_pressure.items()},
         "transition_L_by_length_mm": {str(k): st.transition_L(v) for k, v in by_length.items()},
@@ -132,7 +134,7 @@ def run(tribo, settings, out_dir: Path) -> dict:
     return summary
 
 
-def _plots(out_dir: Path, base, by_pressure, by_length, profiles) -> None:
+def _plots(out_dir: Path, base, by_pressure, by_length, profiles, floor: float) -> None:
     from matplotlib.figure import Figure
 
     from formsim.output.atomic import atomic_path
@@ -159,12 +161,13 @@ def _plots(out_dir: Path, base, by_pressure, by_length, profiles) -> None:
     for r in profiles:
         a.plot(r.x_mm, r.mu, label=f"{r.speed_mm_s:g} mm/s")
     a.set(xlabel="x [mm]", ylabel="mu [-]", title="friction along x (Fig. 3.14 left)")
-    b.semilogx([r.L for r in base], [r.mu_mean for r in base], "o-")
+    b.semilogx([r.L for r in base], [r.mu_mean for r in base], "o-", label="mu_mean")
+    b.axhline(floor, color="k", ls="--", lw=1, label=f"inlet floor {floor:.3f}")
     b.set(xlabel="L = eta v / (p_mean Sa) [-]", ylabel="mu_mean [-]",
           title="Stribeck curve (Fig. 3.14 right)")
     for ax in (a, b):
         ax.grid(True, alpha=0.3)
-    a.legend()
+        ax.legend()
     save(fig, "fig_3_14_friction_stribeck.png")
 
     fig = Figure(figsize=(10, 4), layout="constrained")

@@ -285,6 +285,17 @@ def _fixed_point(G, p, atol: float, max_iter: int, aitken_iter: int = 100):
     return p, it, float(np.abs(r).max()), n_capped
 
 
+def inlet_floor_mu(response: BoundaryResponse, p_in_MPa: float = 5.0, p_out_MPa: float = 50.0) -> float:
+    """High-speed limit of mu_mean [-] of the test case: p_lub = 0 at the inlet, so the asperities
+    keep carrying p_in and mu(x) -> mu_b(p_in) p_in / p_nom(x); averaged over the linear rise,
+    mu_b(p_in) p_in ln(p_out / p_in) / (p_out - p_in) (p_in / p_out for equal pressures).
+    Lubricant shear is left out (a small part at the thesis' speeds)."""
+    mu_in = float(response.at(np.array([p_in_MPa]))[0][0])
+    if math.isclose(p_out_MPa, p_in_MPa):
+        return mu_in
+    return mu_in * p_in_MPa * math.log(p_out_MPa / p_in_MPa) / (p_out_MPa - p_in_MPa)
+
+
 def stribeck_curve(response: BoundaryResponse, speeds_mm_s, eta_MPa_s: float,
                    **case) -> list[MixedResult]:
     """:func:`solve_mixed` for each speed [mm/s]; ``case`` as its keyword arguments."""
