@@ -55,7 +55,8 @@ from formsim.friction.kernel import (COUNT_LUB_NODES, COUNT_LUB_UNRESOLVED, COUN
                                      FrictionSetup)
 from formsim.friction.table_kernel import (H_ETA, H_EVERY, H_GAMMA, H_HAPPLIED, H_RELAX, H_SQ,
                                            H_SQUEEZE, load_tables, pack_table, stack_rows,
-                                           table_info, table_lookup, tool_tribosystems, S_CELL)
+                                           count_lookup, table_info, table_lookup, tool_tribosystems,
+                                           S_CELL)
 from formsim.jit import njit
 from formsim.lubrication.reynolds import local_film_rate_1d_kernel, reynolds_1d_kernel
 
@@ -106,7 +107,6 @@ def mixed_kernel(p_nom, eps_eq, v_slide, s_coord, tool_id, dt_phys, params, stat
             n_active += 1
     tau1 = np.zeros(n if n_active > 0 else 0)
     g = np.zeros(n if n_active > 0 and solve else 0)
-    uncounted = np.zeros(counters.shape[0], dtype=np.int64)
     if solve and n_active > 0:
         h = np.empty(n)
         v2 = np.zeros(n)
@@ -143,8 +143,8 @@ def mixed_kernel(p_nom, eps_eq, v_slide, s_coord, tool_id, dt_phys, params, stat
             out[i, c] = 0.0
         k = tool_id[i]
         if k < 0:
-            _, _, depth, ci, ce = table_lookup(params[0], 0.0, eps_eq[i], uncounted,
-                                               int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+            _, _, depth, ci, ce, _ = table_lookup(params, 0, 0.0, eps_eq[i], int(state[i, S_CELL]),
+                                                  int(state[i, S_CELL + 1]))
             state[i, S_CELL] = ci
             state[i, S_CELL + 1] = ce
             state[i, S_H_PREV] = depth
@@ -171,8 +171,9 @@ def mixed_kernel(p_nom, eps_eq, v_slide, s_coord, tool_id, dt_phys, params, stat
         if not solve and active[i] != 0:
             tau1[i] = abs(params[k, H_ETA] * v_slide[i] / state[i, S_H])
         p_sol = pn - p_lub
-        mu_b, alpha, depth, ci, ce = table_lookup(params[k], p_sol, eps_eq[i], counters,
-                                                  int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+        mu_b, alpha, depth, ci, ce, flags = table_lookup(params, k, p_sol, eps_eq[i],
+                                                         int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+        count_lookup(counters, p_sol, flags)
         state[i, S_CELL] = ci
         state[i, S_CELL + 1] = ce
         alpha_lub = 1.0 - alpha

@@ -83,13 +83,13 @@ def stack_rows(rows: list[np.ndarray]) -> np.ndarray:
 
 
 @njit
-def _locate(grid0, n, row, x, guess):
-    """Cell index i and weight t in [0, 1] of x on the increasing grid row[grid0 : grid0 + n],
-    clamped to the grid; third value True if x was outside it. The search walks from the cell
+def _locate(params, k, grid0, n, x, guess):
+    """Cell index i and weight t in [0, 1] of x on the increasing grid params[k, grid0 : grid0 +
+    n], clamped to the grid; third value True if x was outside it. The search walks from the cell
     ``guess`` (the point's cell of the previous call: usually no step at all). n = 1: (0, 0,
     outside)."""
-    lo = row[grid0]
-    hi = row[grid0 + n - 1]
+    lo = params[k, grid0]
+    hi = params[k, grid0 + n - 1]
     if n == 1:
         return 0, 0.0, x != lo
     if x <= lo:
@@ -97,38 +97,44 @@ def _locate(grid0, n, row, x, guess):
     if x >= hi:
         return n - 2, 1.0, x > hi
     a = min(max(guess, 0), n - 2)
-    while row[grid0 + a] > x:
+    while params[k, grid0 + a] > x:
         a -= 1
-    while row[grid0 + a + 1] <= x and a < n - 2:
+    while params[k, grid0 + a + 1] <= x and a < n - 2:
         a += 1
-    x0 = row[grid0 + a]
-    return a, (x - x0) / (row[grid0 + a + 1] - x0), False
+    x0 = params[k, grid0 + a]
+    return a, (x - x0) / (params[k, grid0 + a + 1] - x0), False
+
+
+#: clamp flags returned by :func:`table_lookup` (bit values)
+CLAMP_P_HIGH = 1
+CLAMP_P_LOW = 2
+CLAMP_EPS = 4
 
 
 @njit
-def table_lookup(row, p, eps, counters, cell_p, cell_e):
-    """Bilinear interpolation of one packed row at (p [MPa], eps [-]), clamped and counted.
+def table_lookup(params, k, p, eps, cell_p, cell_e):
+    """Bilinear interpolation of the packed row params[k] at (p [MPa], eps [-]), clamped.
 
-    Returns (mu [-], alpha [-], pocket depth h [mm], pressure cell, strain cell). cell_p,
-    cell_e: the point's cells of the previous call (search start; store the returned ones).
-    Every call with p > 0 adds 1 to counters[COUNT_TABLE_LOOKUPS]; p above the grid adds 1 to
-    counters[COUNT_TABLE_PRESSURE_CLAMP], 0 < p below it to counters[COUNT_TABLE_PRESSURE_LOW],
-    eps outside its grid to counters[COUNT_TABLE_STRAIN_CLAMP]; p <= 0 (no load) is evaluated
-    at the lowest pressure, uncounted.
+    Returns (mu [-], alpha [-], pocket depth h [mm], pressure cell, strain cell, clamp flags).
+    cell_p, cell_e: the point's cells of the previous call (search start; store the returned
+    ones). Flags: CLAMP_P_HIGH for p above the grid, CLAMP_P_LOW for 0 < p below it, CLAMP_EPS
+    for eps outside its grid; p <= 0 (no load) is evaluated at the lowest pressure, unflagged.
+    The caller counts them (:func:`count_lookup`). The row is indexed in place and params is the
+    only array argument: an array passed to a jitted function that is not inlined costs
+    reference counting on every call. Measured on the top-hat contact state (77 points, both
+    faces): the table kernel took 4.0 us per step with a row view and the counters passed in,
+    and takes 2.6 us with this split and :func:`count_lookup` inlined. Inlining this function
+    as well measured slower (3.5 us).
     """
-    n_p = int(row[H_NP])
-    n_e = int(row[H_NE])
-    i, tp, outp = _locate(H_HEAD, n_p, row, p, cell_p)
-    j, te, oute = _locate(H_HEAD + n_p, n_e, row, eps, cell_e)
-    if p > 0.0:
-        counters[COUNT_TABLE_LOOKUPS] += 1
-        if outp:
-            if p > row[H_HEAD + n_p - 1]:
-                counters[COUNT_TABLE_PRESSURE_CLAMP] += 1
-            else:
-                counters[COUNT_TABLE_PRESSURE_LOW] += 1
+    n_p = int(params[k, H_NP])
+    n_e = int(params[k, H_NE])
+    i, tp, outp = _locate(params, k, H_HEAD, n_p, p, cell_p)
+    j, te, oute = _locate(params, k, H_HEAD + n_p, n_e, eps, cell_e)
+    flags = 0
+    if outp and p > 0.0:
+        flags = CLAMP_P_HIGH if p > params[k, H_HEAD + n_p - 1] else CLAMP_P_LOW
     if oute:
-        counters[COUNT_TABLE_STRAIN_CLAMP] += 1
+        flags |= CLAMP_EPS
     size = n_p * n_e
     dj = 1 if n_e > 1 else 0
     di = n_e if n_p > 1 else 0
@@ -136,14 +142,32 @@ def table_lookup(row, p, eps, counters, cell_p, cell_e):
     r1 = r0 + di
     a = 1.0 - tp
     b = 1.0 - te
-    mu = a * (b * row[r0] + te * row[r0 + dj]) + tp * (b * row[r1] + te * row[r1 + dj])
+    mu = a * (b * params[k, r0] + te * params[k, r0 + dj]) + tp * (b * params[k, r1] + te * params[k, r1 + dj])
     r0 += size
     r1 += size
-    alpha = a * (b * row[r0] + te * row[r0 + dj]) + tp * (b * row[r1] + te * row[r1 + dj])
+    alpha = (a * (b * params[k, r0] + te * params[k, r0 + dj])
+             + tp * (b * params[k, r1] + te * params[k, r1 + dj]))
     r0 += size
     r1 += size
-    depth = a * (b * row[r0] + te * row[r0 + dj]) + tp * (b * row[r1] + te * row[r1 + dj])
-    return mu, alpha, depth, i, j
+    depth = (a * (b * params[k, r0] + te * params[k, r0 + dj])
+             + tp * (b * params[k, r1] + te * params[k, r1 + dj]))
+    return mu, alpha, depth, i, j, flags
+
+
+@njit(inline="always")
+def count_lookup(counters, p, flags):
+    """Add one table lookup at pressure p [MPa] with its clamp flags to ``counters`` (inlined
+    into the kernels, so the counters array is not passed through a call): every
+    lookup with p > 0 to COUNT_TABLE_LOOKUPS, the clamps to COUNT_TABLE_PRESSURE_CLAMP (above the
+    grid), COUNT_TABLE_PRESSURE_LOW (0 < p below it) and COUNT_TABLE_STRAIN_CLAMP."""
+    if p > 0.0:
+        counters[COUNT_TABLE_LOOKUPS] += 1
+    if flags & CLAMP_P_HIGH:
+        counters[COUNT_TABLE_PRESSURE_CLAMP] += 1
+    if flags & CLAMP_P_LOW:
+        counters[COUNT_TABLE_PRESSURE_LOW] += 1
+    if flags & CLAMP_EPS:
+        counters[COUNT_TABLE_STRAIN_CLAMP] += 1
 
 
 @njit(KERNEL_SIGNATURE)
@@ -162,8 +186,9 @@ def table_kernel(p_nom, eps_eq, v_slide, s_coord, tool_id, dt_phys, params, stat
         k = tool_id[i]
         if k < 0:
             continue
-        mu, alpha, depth, ci, ce = table_lookup(params[k], p_nom[i], eps_eq[i], counters,
-                                                int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+        mu, alpha, depth, ci, ce, flags = table_lookup(params, k, p_nom[i], eps_eq[i],
+                                                       int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+        count_lookup(counters, p_nom[i], flags)
         state[i, S_CELL] = ci
         state[i, S_CELL + 1] = ce
         out[i, OUT_MU] = mu
