@@ -13,7 +13,8 @@ previous increment's film h^{n-1}, sliding speeds and lubricant pressure (sectio
    where the Reynolds pressure (or the held value) exceeds p_nom adds 1 to
    ``counters[COUNT_PLUB_CAPPED]``. Every solve adds its lubricated nodes to
    ``counters[COUNT_LUB_NODES]`` and those in zones of one or two nodes (no interior node, so
-   p_lub = 0: the mesh does not resolve the zone) to ``counters[COUNT_LUB_UNRESOLVED]``. Lubricant shear tau_lub = |tau_1| (eq. 3.4, 3.10).
+   p_lub = 0: the mesh does not resolve the zone) to ``counters[COUNT_LUB_UNRESOLVED]``.
+   Lubricant shear tau_lub = |tau_1| (eq. 3.4, 3.10).
 2. p_sol = p_nom - p_lub; the boundary model (the tool's friction table, bilinear in (p_sol,
    eps_eq), :func:`formsim.friction.table_kernel.table_lookup`) gives mu_b, alpha and the
    pocket depth; tau_sol = mu_b p_sol.
