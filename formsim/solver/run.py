@@ -54,10 +54,12 @@ BOUNDS = {
     "penetration_to_thickness": 0.02,
     "added_mass_fraction": 0.05,
     "table_low_pressure_fraction": 0.05,   # of the table lookups: friction of 0.05 MPa used below it
-    # mixed friction: warn when more than this share of the lubricated (pocket-filled) contact
-    # nodes sit in zones of one or two nodes (2.0 g/m^2 at 25 kN: 74 % on the 1.25 mm mesh, 47 %
-    # on 0.5 mm) and the lubricated nodes are at least the second share of the contact lookups
-    # (0.6 g/m^2, starved: 0.2 %; 2.0 g/m^2: 4.4 %)
+    # mixed friction: warn when more than this share of the lubricated (pocket-filled) nodes of
+    # the Reynolds solves sit in zones of one or two nodes (2.0 g/m^2 at 25 kN: 74 % on the
+    # 1.25 mm mesh, 47 % on 0.5 mm) and the unstarved_fraction of the contact samples is above
+    # the second bound (0.6 g/m^2, starved: 0.4 %; 2.0 g/m^2: 5.4 %). Both ratios are
+    # independent of [friction] reynolds_every (solve-call counts over solve-call counts,
+    # history samples over history samples).
     "unresolved_lubrication_fraction": 0.6,
     "lubricated_lookup_fraction": 0.01,
 }
@@ -434,7 +436,7 @@ def _warnings(s: dict) -> list[str]:
                  "below the table's lowest pressure is taken from that pressure")
     n_lub = c.get("lubricated_nodes", 0)
     unresolved = c.get("lubricated_nodes_unresolved", 0)
-    if (n_lub > BOUNDS["lubricated_lookup_fraction"] * c.get("table_lookups", 0)
+    if (s.get("unstarved_fraction", 0.0) > BOUNDS["lubricated_lookup_fraction"]
             and unresolved > BOUNDS["unresolved_lubrication_fraction"] * n_lub):
         w.append(f"mixed friction: {unresolved / n_lub:.0%} of the lubricated contact nodes were in "
                  "zones of one or two nodes, too short for a lubricant pressure (refine "
