@@ -5,7 +5,8 @@
 1D: the jitted core ``reynolds_1d_kernel`` on a 100-node zone (slider film of Table 3.1), with
 preallocated work/output arrays as the friction kernel calls it, smooth (sq = 0) and rough (flow
 factors, sq = 0.5 mm, gamma = 1); plus the Python wrapper ``solve_reynolds_1d``.
-2D: ``solve_reynolds_2d`` on a 100 x 100 cell (20,000 triangle) mesh with side leakage, best of 3.
+2D: ``solve_reynolds_2d`` on a 100 x 100 cell mesh with side leakage, union jack (20,000
+triangles) and crossed (40,000), best of 3.
 Targets (issue 5): 1D under 50 us, 2D under 0.5 s.
 """
 from __future__ import annotations
@@ -54,6 +55,12 @@ def main() -> None:
     best = min(_per_call(lambda: solve_reynolds_2d(pts, tri, h2, (10.0, 0.0), (0.0, 0.0), eta,
                                                    sq=0.5, gamma=1 / 6), 1) for _ in range(3))
     print(f"2D solve_reynolds_2d, {args.n2d} x {args.n2d} cells, rough (flow factors): {best:.3f} s per solve")
+    pts, tri = rectangle_mesh(10.0, 5.0, args.n2d, args.n2d, "crossed")
+    h2 = 2.0 + 2.0 * (1.0 - pts[:, 0] / 10.0)
+    best = min(_per_call(lambda: solve_reynolds_2d(pts, tri, h2, (10.0, 0.0), (0.0, 0.0), eta), 1)
+               for _ in range(3))
+    print(f"2D solve_reynolds_2d, {args.n2d} x {args.n2d} cells crossed ({len(pts)} nodes, "
+          f"{len(tri)} triangles), smooth: {best:.3f} s per solve")
 
 
 if __name__ == "__main__":

@@ -305,16 +305,28 @@ def forces_1d(x, h, v1, v2, eta, p) -> Forces1D:
 
 # ----------------------------------------------------------------------------------------- 2D
 
-def rectangle_mesh(length: float, width: float, nx: int, ny: int) -> tuple[np.ndarray, np.ndarray]:
-    """Structured P1 mesh of [0, length] x [0, width] [mm]: nx x ny cells, two triangles each.
+def rectangle_mesh(length: float, width: float, nx: int, ny: int,
+                   pattern: str = "union") -> tuple[np.ndarray, np.ndarray]:
+    """Structured P1 mesh of [0, length] x [0, width] [mm] with nx x ny cells.
 
-    The diagonals alternate ("union jack": cell (i, j) uses the / diagonal when i + j is even),
-    so for even nx and ny the mesh is mirror-symmetric about x = length/2 and y = width/2.
-    Returns points (n, 2) [mm] (node i + (nx + 1) j at (x_i, y_j)) and triangles (m, 3) int64,
-    counter-clockwise.
+    pattern (the names of the dolfin/FEniCS rectangle meshes):
+
+    - ``"union"``: two triangles a cell, the diagonals alternating ("union jack": cell (i, j)
+      uses the / diagonal when i + j is even); (nx + 1)(ny + 1) nodes, 2 nx ny triangles. For
+      even nx and ny mirror-symmetric about x = length/2 and y = width/2.
+    - ``"crossed"``: four triangles a cell around a node at its centre; (nx + 1)(ny + 1) + nx ny
+      nodes, 4 nx ny triangles; mirror-symmetric for every nx, ny, with no preferred diagonal.
+      At equal node count it is as accurate as ``"union"`` (F_Z of the 2D slider: -0.56 % at
+      20 x 20 crossed, 841 nodes; -0.5 % union at 29 x 29, 900 nodes).
+
+    Returns points (n, 2) [mm] (grid node i + (nx + 1) j at (x_i, y_j); for "crossed" the cell
+    centres follow, centre of cell (i, j) at (nx + 1)(ny + 1) + i + nx j) and triangles (m, 3)
+    int64, counter-clockwise.
     """
     if nx < 1 or ny < 1 or not (length > 0.0 and width > 0.0):
         raise ValueError("rectangle_mesh needs positive sizes and at least one cell each way")
+    if pattern not in ("union", "crossed"):
+        raise ValueError(f"rectangle_mesh: pattern must be 'union' or 'crossed', not {pattern!r}")
     xs = np.linspace(0.0, length, nx + 1)
     ys = np.linspace(0.0, width, ny + 1)
     gx, gy = np.meshgrid(xs, ys)
@@ -323,6 +335,13 @@ def rectangle_mesh(length: float, width: float, nx: int, ny: int) -> tuple[np.nd
     i, j = i.ravel(), j.ravel()
     n00 = i + (nx + 1) * j
     n10, n01, n11 = n00 + 1, n00 + nx + 1, n00 + nx + 2
+    if pattern == "crossed":
+        cx, cy = np.meshgrid(0.5 * (xs[1:] + xs[:-1]), 0.5 * (ys[1:] + ys[:-1]))
+        c = points.shape[0] + i + nx * j
+        points = np.vstack([points, np.column_stack([cx.ravel(), cy.ravel()])])
+        triangles = np.concatenate([np.column_stack(t) for t in
+                                    ((n00, n10, c), (n10, n11, c), (n11, n01, c), (n01, n00, c))])
+        return points, triangles.astype(np.int64)
     slash = (i + j) % 2 == 0
     t1 = np.where(slash[:, None], np.column_stack([n00, n10, n11]), np.column_stack([n00, n10, n01]))
     t2 = np.where(slash[:, None], np.column_stack([n00, n11, n01]), np.column_stack([n10, n11, n01]))

@@ -2,8 +2,8 @@
 
 Hamrock's fixed-incline slider and the parallel squeeze film (Table 3.1, eq. 3.26-3.33) at the
 mesh densities the thesis quotes (< 1 % error from 20 resp. 10 elements), the observed order of
-convergence, the 2D squeeze film with side leakage against a 100 x 100 reference, and the
-smooth-surface limit of the flow factors. About 0.3 s in total.
+convergence, the 2D squeeze film (union-jack mesh) and slider (crossed mesh) with side
+leakage against 100 x 100 references, and the smooth-surface limit of the flow factors. About 0.5 s in total.
 """
 from __future__ import annotations
 
@@ -34,6 +34,15 @@ def _squeeze_2d(n: int) -> tuple[float, float]:
     return f.normal, f.shear_norm_lower
 
 
+def _slider_2d(n: int, pattern: str) -> tuple[float, float]:
+    """F_Z, F_XY1 of the fixed-incline slider with side leakage (p = 0 on the whole boundary)."""
+    pts, tri = rectangle_mesh(_L, 5.0, n, n, pattern)
+    h = _H0 + _DH * (1.0 - pts[:, 0] / _L)
+    p = solve_reynolds_2d(pts, tri, h, (_V, 0.0), (0.0, 0.0), _ETA)
+    f = forces_2d(pts, tri, h, (_V, 0.0), (0.0, 0.0), _ETA, p)
+    return f.normal, f.shear_norm_lower
+
+
 def cases() -> list[Case]:
     H0 = _H0 / _DH
     load = 6 * np.log((H0 + 1) / H0) - 12 / (1 + 2 * H0)
@@ -49,6 +58,8 @@ def cases() -> list[Case]:
     phi_p, phi_s = flow_factors([1e4], 1.0)
     fz20, fs20 = _squeeze_2d(20)
     fz100, fs100 = _squeeze_2d(100)
+    sz20, ss20 = _slider_2d(20, "crossed")
+    sz100, ss100 = _slider_2d(100, "crossed")
     return [
         Case("lubrication: slider load W, 20 elements", float(load), float(w20), 0.01, source=_SRC),
         Case("lubrication: slider shear F_X1, 20 elements", float(fx1), float(f1), 0.01, source=_SRC),
@@ -60,6 +71,10 @@ def cases() -> list[Case]:
              source="Hol (2013) Fig. 3.10"),
         Case("lubrication: 2D squeeze (side leakage) F_XY1, 20x20 vs 100x100", fs100, fs20, 0.01,
              source="Hol (2013) Fig. 3.10"),
+        Case("lubrication: 2D slider (side leakage) F_Z, 20x20 vs 100x100 crossed", sz100, sz20, 0.01,
+             source="Hol (2013) Fig. 3.10"),
+        Case("lubrication: 2D slider (side leakage) F_XY1, 20x20 vs 100x100 crossed", ss100, ss20,
+             0.01, source="Hol (2013) Fig. 3.10"),
         Case("lubrication: phi_p at h/Sq = 1e4", 1.0, float(phi_p[0]), 1e-6, relative=False,
              source="Hol (2013) eq. 3.5 limit"),
         Case("lubrication: phi_s at h/Sq = 1e4", 0.0, float(phi_s[0]), 1e-9, relative=False,
