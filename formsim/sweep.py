@@ -9,7 +9,10 @@ finished variant, so it is valid at any moment.
 
 Resume: a variant folder whose ``summary.json`` says ``"complete": true`` and whose
 ``variant.json`` records the same variant, overrides and base scenario contents (SHA-256; not its
-path, so a sweep folder can move between machines) is not run again. An unfinished variant of
+path, so a sweep folder can move between machines) is not run again, provided (default runner)
+its ``provenance`` is that of this formsim source tree and of the present contents of every card
+the variant reads (:func:`formsim.solver.run.finished_summary`): runs of older code or of
+since-edited model cards are rerun. An unfinished variant of
 the same record that left a checkpoint (every few frames and on SIGINT/SIGTERM,
 :mod:`formsim.solver.run`) continues from it (``run_scenario(..., resume=True)``,
 ``"resumed": true`` in its ``variant.json``); one whose checkpoint is refused (corrupt, or for
@@ -212,13 +215,21 @@ def _same_record(stored: dict | None, record: dict) -> bool:
     return bool(stored) and all(stored.get(k) == v for k, v in record.items() if k != "scenario")
 
 
-def _is_complete(folder: Path, record: dict) -> dict | None:
-    """The summary of a finished run with the same record, else None."""
+def _is_complete(folder: Path, record: dict, scenario=None, overrides=None) -> dict | None:
+    """The summary of a finished run with the same record, else None. With ``scenario`` (the
+    default runner) the run must also be of this formsim source tree and the present contents
+    of every card it reads (:func:`formsim.solver.run.finished_summary`)."""
     summary = read_summary(folder / "summary.json")
     stored = read_summary(folder / "variant.json")
     if not (summary and stored) or summary.get("complete") is not True or stored.get("status") != "ok":
         return None
-    return summary if _same_record(stored, record) else None
+    if not _same_record(stored, record):
+        return None
+    if scenario is None:
+        return summary
+    from formsim.solver.run import finished_summary
+
+    return finished_summary(folder, scenario, overrides)
 
 
 def _can_resume(folder: Path, record: dict) -> bool:
@@ -415,7 +426,7 @@ def run_sweep(card_path: str | Path, out_dir: str | Path, *, overrides: Iterable
     rows: dict[int, dict] = {}
     pending = []
     for v, full, record, scenario_card in plans:
-        done = _is_complete(out / v.name, record)
+        done = _is_complete(out / v.name, record, *((scenario, full) if run is None else (None, None)))
         if done is not None:
             rows[v.index] = _row(v, "ok", "", done, None)
         else:

@@ -3,7 +3,7 @@
     /tmp/venv/bin/python scenarios/tophat_study.py --out runs/tophat_study [--stroke 30]
         [--fine-stroke 20] [--map-stroke 55] [--workers 2]
 
-1. ``tophat_study.toml`` (sweep, 1 mm elements): blankholder force 10 / 17.5 / 25 kN x
+1. ``tophat_study.toml`` (sweep, the default 1.25 mm elements): blankholder force 10 / 17.5 / 25 kN x
    {Coulomb 0.155, table (N6130 0.6 g/m^2), mixed N6130 0.6 and 2.0 g/m^2, mixed PLS100T
    2.0 g/m^2} x punch speed 20 / 50 mm/s, stroke shortened to ``--stroke`` (the punch force is
    steady after about 12 mm; steady force = mean over the last third of the stroke).
@@ -11,15 +11,18 @@
    that resolves the die-shoulder contact (see that card), stroke ``--fine-stroke``, plus the
    20 / 50 mm/s pair with a rate-independent sheet (``models/dc06_rate_independent.toml``) that
    separates the lubricant's speed effect from the material's rate hardening.
-3. The table run at 25 kN, 20 mm/s to ``--map-stroke`` (55 mm) for the friction map (Fig. 5.3).
+3. The table run at 25 kN, 20 mm/s (table_v20 of tophat_study.toml) to ``--map-stroke`` (55 mm)
+   for the friction map (Fig. 5.3).
 4. The Coulomb fit: mu whose steady force equals the table model's at 10 kN, 20 mm/s (secant,
-   :func:`formsim.compare.fit_coulomb`), then that mu at 17.5 and 25 kN.
+   :func:`formsim.compare.fit_coulomb`, to 0.1 %), then that mu at 17.5 and 25 kN, and mu refitted
+   at each force (the advanced model's own friction change, against which the miss is judged).
 
 Writes into ``--out``: ``study_summary.csv`` (one row per run), ``coulomb_fit.csv``,
 ``findings.json`` (the thesis' findings, each with its numbers and whether it holds),
 ``fig5_4_force_bhf.png``, ``fig5_5_force_amount.png``, ``fig5_7_force_lubricant.png``,
 ``fig5_3_mu_along_strip.png``, ``fig5_6_p_lub_along_strip.png`` (+ ``fig5_6_mu_along_strip.png``)
-and the run folders. Reruns resume: finished variants are not run again.
+and the run folders. Reruns resume: finished runs are not run again if they are current (made
+by this formsim source tree from the present cards, :func:`formsim.solver.run.finished_summary`).
 """
 from __future__ import annotations
 
@@ -37,7 +40,6 @@ SCENARIO = HERE / "tophat.toml"
 COARSE = HERE / "tophat_study.toml"
 FINE = HERE / "tophat_study_fine.toml"
 BHF_KN = (10.0, 17.5, 25.0)
-TRIBO_N6130 = '"../models/tribosystems/dc06_n6130.toml"'
 
 
 def variant_rows(sweep_dir, mesh: str) -> list[dict]:
@@ -113,24 +115,65 @@ def overlay(rows_by_label: dict[str, dict | None], path, title: str) -> None:
     output.plots.plot_force_displacement(curves, path, title=title)
 
 
-def coulomb_fit(out: Path, target_N: float, stroke_mm: float, progress: bool) -> dict:
-    """Fit mu to target_N at 10 kN, 20 mm/s; run it at the other forces; rows of every run."""
-    runs = {}
+FIT_RTOL = 1e-3    # secant tolerance of the Coulomb fits, well below the misses it measures
 
-    def force(mu: float, bhf: float = 10.0) -> float:
-        d = out / "fit" / f"bhf={bhf}_mu={mu:.5f}"
-        s = output.read_summary(d / "summary.json")
-        if not (s and s.get("complete")):
-            s = compare.run_model(SCENARIO, d, "coulomb",
-                                  [f"friction.mu={mu}", f"process.blankholder_force_kN={bhf}",
-                                   f"process.stroke_mm={stroke_mm}"], progress)
-        runs[(bhf, mu)] = s["steady_punch_force_N"]
-        return s["steady_punch_force_N"]
 
-    fit = compare.fit_coulomb(force, target_N, mu0=0.14, mu1=0.17)
-    others = {bhf: force(round(fit.mu, 5), bhf) for bhf in BHF_KN[1:]}
-    return {"mu": fit.mu, "force_10kN_N": fit.force_N, "target_10kN_N": target_N,
-            "converged": fit.converged, "secant_runs": fit.runs, "forces_N": {10.0: fit.force_N, **others}}
+def variant_overrides(sweep_card, label: str, bhf: float) -> list[tuple[str, object]]:
+    """The overrides of the variant ``label`` at blankholder force bhf [kN] of a study sweep card."""
+    from formsim.config import load_card
+    from formsim.config.sweep import SweepCard
+    from formsim.sweep import expand_variants
+
+    for v in expand_variants(load_card(sweep_card, SweepCard)):
+        ov = dict(v.overrides)
+        if v.label == label and ov.get("process.blankholder_force_kN") == bhf:
+            return list(v.overrides)
+    raise KeyError(f"{sweep_card}: no variant {label!r} at {bhf} kN")
+
+
+def run_once(out_dir: Path, overrides: list, friction: str | None, progress: bool) -> dict:
+    """The summary of the run in out_dir if it is finished and current (this formsim, these
+    cards, these overrides: :func:`formsim.solver.run.finished_summary`), else run it."""
+    from formsim.solver import run_scenario
+    from formsim.solver.run import finished_summary
+
+    done = finished_summary(out_dir, SCENARIO, overrides, friction)
+    if done is not None:
+        return done
+    return run_scenario(SCENARIO, out_dir, overrides, friction=friction, progress=progress)
+
+
+def coulomb_fit(out: Path, targets_N: dict[float, float], stroke_mm: float, progress: bool) -> dict:
+    """The Coulomb-fit demonstration (thesis Fig. 5.4 bottom, against the table model).
+
+    targets_N: blankholder force [kN] -> the advanced model's steady force [N] (table_v20 of
+    tophat_study.toml). The Coulomb runs are the coulomb_v20 variant of the same card (same
+    numerics, speed scaling and stroke) with mu changed. Fits mu to the 10 kN target (secant,
+    rtol FIT_RTOL), runs that mu at the other forces, and refits mu at each of them (the
+    thesis: "the friction coefficient has to be refitted for each used blankholder force").
+    Returns mu (the 10 kN fit), forces_N (that mu at each force), refit_mu (per force), secant
+    runs and convergence flags."""
+
+    def force_at(bhf: float):
+        base = [(k, v) for k, v in variant_overrides(COARSE, "coulomb_v20", bhf) if k != "friction.mu"]
+
+        def force(mu: float) -> float:
+            sets = base + [("friction.mu", mu), ("process.stroke_mm", stroke_mm)]
+            return run_once(out / "fit" / f"bhf={bhf}_mu={mu:.5f}", sets, None,
+                            progress)["steady_punch_force_N"]
+        return force
+
+    def fit_at(bhf: float):
+        return compare.fit_coulomb(lambda mu: force_at(bhf)(round(mu, 5)), targets_N[bhf],
+                                   mu0=0.14, mu1=0.17, rtol=FIT_RTOL)
+
+    fits = {bhf: fit_at(bhf) for bhf in BHF_KN}
+    mu = round(fits[10.0].mu, 5)
+    forces = {bhf: force_at(bhf)(mu) for bhf in BHF_KN}
+    return {"mu": mu, "force_10kN_N": forces[10.0], "target_10kN_N": targets_N[10.0],
+            "converged": all(f.converged for f in fits.values()), "forces_N": forces,
+            "refit_mu": {bhf: round(f.mu, 5) for bhf, f in fits.items()},
+            "secant_runs": {bhf: f.runs for bhf, f in fits.items()}}
 
 
 def findings(rows: list[dict], fit: dict | None) -> list[dict]:
@@ -205,19 +248,28 @@ def findings(rows: list[dict], fit: dict | None) -> list[dict]:
               f"die-shoulder mu {r50['mu_die_shoulder']:.4f} vs {r20['mu_die_shoulder']:.4f}; "
               f"rate hardening alone changes the 50 mm/s force by {hard:+.2%} against 20 mm/s")
     if fit:
+        # "misses the other blankholder forces by more than the advanced model's own change would
+        # suggest": the advanced model's own change is that of its friction, measured as the
+        # Coulomb coefficient refitted at each force (refit_mu / mu - 1); the miss is the force
+        # error of the 10 kN coefficient. It holds when at 17.5 and 25 kN the force error is
+        # larger than that friction change and than 10 times the noise floor.
         adv = {bhf: pick(rows, "table_v20", bhf)["steady_punch_force_N"] for bhf in BHF_KN}
         err = {bhf: fit["forces_N"][bhf] / adv[bhf] - 1.0 for bhf in BHF_KN}
-        own = {bhf: adv[bhf] / adv[10.0] - 1.0 for bhf in BHF_KN}
-        check("fitted Coulomb misses 17.5 and 25 kN (relative force error vs the advanced model; "
-              "advanced model's own change from 10 kN)",
-              {"mu": fit["mu"], "error": err, "advanced_change": own},
-              abs(err[25.0]) > 0.02, "error > 2 % at 25 kN counts as a miss")
+        own = {bhf: fit["refit_mu"][bhf] / fit["mu"] - 1.0 for bhf in BHF_KN}
+        zones = {z: [pick(rows, "table_v20", bhf)[f"mu_{z}"] for bhf in BHF_KN]
+                 for z in ("blankholder", "die_flat", "die_shoulder", "punch_shoulder")}
+        floor = 10.0 * noise if math.isfinite(noise) else 0.0
+        ok = all(abs(err[b]) > abs(own[b]) and abs(err[b]) > floor for b in BHF_KN[1:])
+        check("fitted Coulomb misses 17.5 and 25 kN by more than the advanced model's own "
+              "friction change (force error of the 10 kN mu vs the change of the refitted mu)",
+              {"mu": fit["mu"], "force_error": err, "refit_mu": fit["refit_mu"],
+               "friction_change": own, "zone_mu_10_17.5_25kN": zones}, ok,
+              "holds if |force error| > |friction change| and > 10 x noise floor at 17.5 and 25 kN")
     return out
 
 
 def run_all(out: Path, stroke_mm: float, fine_stroke_mm: float, map_stroke_mm: float,
             workers: int | None, progress: bool) -> dict:
-    from formsim.solver import run_scenario
     from formsim.sweep import run_sweep
 
     out.mkdir(parents=True, exist_ok=True)
@@ -226,15 +278,11 @@ def run_all(out: Path, stroke_mm: float, fine_stroke_mm: float, map_stroke_mm: f
     run_sweep(COARSE, out / "coarse", overrides=[f"process.stroke_mm={stroke_mm}"],
               workers=workers, progress=progress)
     map_dir = out / "map_table_25kN_v20"
-    done = output.read_summary(map_dir / "summary.json")
-    if not (done and done.get("complete")):
-        run_scenario(SCENARIO, map_dir, ["process.blankholder_force_kN=25.0",
-                                         f"friction.tribosystem={TRIBO_N6130}",
-                                         f"process.stroke_mm={map_stroke_mm}"],
-                     friction="table", progress=progress)
+    run_once(map_dir, [*variant_overrides(COARSE, "table_v20", 25.0),
+                       ("process.stroke_mm", map_stroke_mm)], None, progress)
     rows = variant_rows(out / "coarse", "coarse") + variant_rows(out / "fine", "fine")
-    target = pick(rows, "table_v20", 10.0)["steady_punch_force_N"]
-    fit = coulomb_fit(out, target, stroke_mm, progress)
+    targets = {bhf: pick(rows, "table_v20", bhf)["steady_punch_force_N"] for bhf in BHF_KN}
+    fit = coulomb_fit(out, targets, stroke_mm, progress)
     return {"rows": rows, "fit": fit, "map_dir": map_dir}
 
 
@@ -245,7 +293,7 @@ def write_outputs(out: Path, rows: list[dict], fit: dict, map_dir: Path) -> list
         adv = pick(rows, "table_v20", bhf)["steady_punch_force_N"]
         fit_rows.append({"blankholder_force_kN": bhf, "mu_fit": fit["mu"],
                          "coulomb_fit_force_N": fit["forces_N"][bhf], "advanced_force_N": adv,
-                         "error": fit["forces_N"][bhf] / adv - 1.0,
+                         "error": fit["forces_N"][bhf] / adv - 1.0, "mu_refit": fit["refit_mu"][bhf],
                          "coulomb_0.155_force_N": pick(rows, "coulomb_v20", bhf)["steady_punch_force_N"]})
     compare.write_rows(out / "coulomb_fit.csv", fit_rows)
     overlay({**{f"table {b} kN": pick(rows, "table_v20", b) for b in BHF_KN},
@@ -277,7 +325,7 @@ def write_outputs(out: Path, rows: list[dict], fit: dict, map_dir: Path) -> list
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="runs/tophat_study")
-    ap.add_argument("--stroke", type=float, default=30.0, help="stroke of the 1 mm runs [mm]")
+    ap.add_argument("--stroke", type=float, default=30.0, help="stroke of the 1.25 mm runs [mm]")
     ap.add_argument("--fine-stroke", type=float, default=20.0, help="stroke of the 0.5 mm runs [mm]")
     ap.add_argument("--map-stroke", type=float, default=55.0, help="stroke of the map run [mm]")
     ap.add_argument("--workers", type=int, default=None, help="dask workers (default: cores)")

@@ -2,6 +2,7 @@
 import subprocess
 import sys
 from dataclasses import dataclass
+from pathlib import Path
 
 import pytest
 from hypothesis import given, strategies as st
@@ -98,3 +99,41 @@ def test_cli_bad_card_exit_2_one_line(tmp_path):
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert "kind" in proc.stderr and "card.toml" in proc.stderr
+
+
+def _project_copy(tmp_path, name):
+    """scenarios/ and models/ of the repository copied to tmp_path/name."""
+    import shutil
+
+    from tests.conftest import ROOT
+
+    dst = tmp_path / name
+    for sub in ("scenarios", "models"):
+        shutil.copytree(Path(ROOT) / sub, dst / sub, ignore=shutil.ignore_patterns("*.py", "__pycache__"))
+    return dst
+
+
+def test_inputs_hash_follows_referenced_card_contents_not_paths(tmp_path):
+    """inputs_hash: the same for a copied project, different after editing a card two levels
+    down (tophat.toml -> tribosystem -> surface card) or after an override."""
+    from formsim.config.core import inputs_hash
+    from formsim.config.scenario import ScenarioCard
+
+    def h(root, overrides=()):
+        path = root / "scenarios" / "tophat.toml"
+        return inputs_hash(load_card(path, ScenarioCard, list(overrides)), path.parent)
+
+    a, b = _project_copy(tmp_path, "a"), _project_copy(tmp_path, "b")
+    assert h(a) == h(b)
+    assert h(a, ["process.blankholder_force_kN=25"]) != h(a)
+    surface = b / "models" / "surfaces" / "dc06_edt.toml"
+    text = surface.read_text()
+    surface.write_text(text + "\n# a comment changes nothing\n")
+    assert h(b) == h(a)
+    surface.write_text(text.replace("seed = 1", "seed = 7"))
+    assert h(b) != h(a)
+    material = b / "models" / "dc06.toml"
+    surface.write_text(text)
+    assert h(b) == h(a)
+    material.write_text(material.read_text().replace("101.47", "101.48"))
+    assert h(b) != h(a)

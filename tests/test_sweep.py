@@ -403,6 +403,34 @@ def test_real_sweep_on_two_workers_equals_the_runs_one_by_one(tmp_path):
     assert (out / "sweep_steady_punch_force_N.png").exists()
 
 
+def test_real_sweep_reruns_variants_of_older_code_or_edited_cards(tmp_path, monkeypatch):
+    """Resume skips a finished variant only while its provenance holds: after a model card the
+    scenario reads is edited, or under another formsim source tree, the variant runs again."""
+    import formsim.jit
+    from tests.test_config import _project_copy
+
+    scenario = _project_copy(tmp_path, "project") / "scenarios" / "tophat.toml"
+    card = tmp_path / "one.toml"
+    card.write_text('kind = "sweep"\n[sweep]\nname = "one"\n'
+                    f'scenario = "{scenario}"\noverrides = [{", ".join(repr(s) for s in QUICK)}]\n'
+                    "[grid.process]\nblankholder_force_kN = [10.0]\n")
+    out = tmp_path / "out"
+
+    def sweep():
+        res = run_sweep(card, out, workers=1, progress=False)
+        assert (res["ok"], res["failed"]) == (1, 0)
+        return res["skipped"]
+
+    assert sweep() == 0
+    assert sweep() == 1
+    material = scenario.parent.parent / "models" / "dc06.toml"
+    material.write_text(material.read_text().replace("101.47", "101.50"))
+    assert sweep() == 0
+    assert sweep() == 1
+    monkeypatch.setattr(formsim.jit, "source_hash", lambda: "0123456789abcdef")
+    assert sweep() == 0
+
+
 def test_tophat_bhf_sweep_card_is_valid_for_the_scenario(root):
     from formsim.sweep import validate_scenario_variant
 

@@ -157,6 +157,37 @@ def test_resume_with_other_settings_is_refused(tmp_path, monkeypatch, capsys):
     assert code == 2 and "different" in capsys.readouterr().err
 
 
+def test_finished_runs_are_reused_only_for_the_same_code_and_inputs(tmp_path, monkeypatch, capsys):
+    """finished_summary (sweep and study resume) accepts a finished run only for the same
+    overrides, model-card contents and formsim source tree; a checkpoint of another source tree
+    is refused."""
+    import formsim.jit
+    from formsim.solver.run import finished_summary
+    from tests.test_config import _project_copy
+
+    scenario = _project_copy(tmp_path, "project") / "scenarios" / "tophat.toml"
+    out = tmp_path / "run"
+    ref = run_scenario(scenario, out, overrides=SHORT, progress=False)
+    assert set(ref["provenance"]) == {"formsim_source_hash", "inputs_hash"}
+    assert finished_summary(out, scenario, SHORT) == json.loads((out / "summary.json").read_text())
+    assert finished_summary(out, scenario, SHORT + ["process.blankholder_force_kN=25"]) is None
+    assert finished_summary(out, scenario, SHORT, friction="table") is None
+    lub = scenario.parent.parent / "models" / "lubricants" / "n6130.toml"
+    text = lub.read_text()
+    lub.write_text(text.replace("23.0", "24.0", 1))
+    assert text != lub.read_text() and finished_summary(out, scenario, SHORT) is None
+    lub.write_text(text)
+    assert finished_summary(out, scenario, SHORT) is not None
+    with monkeypatch.context() as m:
+        m.setattr(formsim.jit, "source_hash", lambda: "0123456789abcdef")
+        assert finished_summary(out, scenario, SHORT) is None
+        _interrupt_after(m, 3)
+        run_scenario(scenario, tmp_path / "cut", overrides=SHORT, progress=False)
+    code = cli(["run", str(scenario), "--out", str(tmp_path / "cut"), "--resume", "--no-progress"]
+               + [a for s in SHORT for a in ("--set", s)])
+    assert code == 2 and "formsim version" in capsys.readouterr().err
+
+
 def test_nan_in_the_state_stops_the_run(tmp_path, monkeypatch, capsys):
     original = Simulation.run
     calls = {"n": 0}

@@ -327,6 +327,52 @@ def card_hash(*cards: Any, extra: Any = None) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def inputs_hash(card: Any, base_dir: str | Path) -> str:
+    """SHA-256 (hex, 16 chars) of everything a card's run reads, independent of where it lies.
+
+    The card's contents, with every string that names an existing file (absolute or relative to
+    ``base_dir``) replaced by a hash of that file: for a TOML card, of its contents with the same
+    replacement relative to its own folder (so a tribosystem's surfaces, material and lubricant
+    count), for other files (scans) of their bytes. Moving or copying a project keeps the hash;
+    editing any referenced card changes it. Resume and cache checks use it with
+    :func:`formsim.jit.source_hash`.
+    """
+    seen: dict[Path, str] = {}
+
+    def file_digest(path: Path) -> str:
+        path = path.resolve()
+        if path not in seen:
+            seen[path] = "cycle"
+            if path.suffix == ".toml":
+                try:
+                    data = tomllib.loads(path.read_text(encoding="utf-8"))
+                except (OSError, UnicodeDecodeError, tomllib.TOMLDecodeError):
+                    data = path.read_bytes().hex()
+                blob = json.dumps(walk(data, path.parent), sort_keys=True, default=str).encode()
+            else:
+                blob = path.read_bytes()
+            seen[path] = "sha256:" + hashlib.sha256(blob).hexdigest()
+        return seen[path]
+
+    def walk(value: Any, base: Path) -> Any:
+        if isinstance(value, dict):
+            return {k: walk(v, base) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [walk(v, base) for v in value]
+        if isinstance(value, str) and value and len(value) < 4096:
+            candidate = Path(value) if Path(value).is_absolute() else base / value
+            try:
+                if candidate.is_file():
+                    return file_digest(candidate)
+            except OSError:
+                pass
+        return value
+
+    data = to_dict(card) if dataclasses.is_dataclass(card) else card
+    blob = json.dumps(walk(data, Path(base_dir)), sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
 def describe(card: Any, indent: str = "") -> list[str]:
     """Short human summary lines ``key = value [unit]`` of a card (for ``formsim check``).
 

@@ -14,6 +14,13 @@ in jitted chunks and between chunks writes (all through :mod:`formsim.output`, a
 Resume: ``resume=True`` continues from ``checkpoint.npz``; chunks and time steps after the
 checkpoint are the same as in an uninterrupted run, so the results are bit-identical.
 
+Provenance: ``summary.json`` records ``provenance = {formsim_source_hash, inputs_hash}``
+(:func:`formsim.jit.source_hash`, :func:`formsim.config.core.inputs_hash`: the card with its
+overrides and the contents of every card and file it references). A checkpoint is only taken
+for the same pair, and :func:`finished_summary` (used by sweeps and studies to skip finished
+runs) only accepts a finished run of the same pair: results of older code or of edited model
+cards are never reused.
+
 Health (warnings in the summary and on stderr, bounds in :data:`BOUNDS`): energy-balance error,
 kinetic/internal energy ratio after the ramp, penetration / thickness, added mass, friction
 kernel counters. NaN/inf in the state stops the run: the last good state is written as a
@@ -32,7 +39,8 @@ from typing import Iterable
 import numpy as np
 
 from formsim import output
-from formsim.config import ConfigError, card_hash, load_card, to_dict
+from formsim.config import ConfigError, load_card, to_dict
+from formsim.config.core import inputs_hash
 from formsim.config.scenario import ScenarioCard
 from formsim.friction.kernel import (COUNT_LUB_NODES, COUNT_LUB_UNRESOLVED, COUNT_PLUB_CAPPED,
                                      COUNT_TABLE_LOOKUPS,
@@ -242,6 +250,27 @@ def _load_card(scenario_path, overrides, friction) -> ScenarioCard:
     return load_card(scenario_path, ScenarioCard, list(overrides) + extra)
 
 
+def _provenance(card: ScenarioCard, scenario_path) -> dict:
+    from formsim.jit import source_hash
+
+    return {"formsim_source_hash": source_hash(),
+            "inputs_hash": inputs_hash(card, Path(scenario_path).resolve().parent)}
+
+
+def finished_summary(out_dir, scenario_path, overrides: Iterable = (),
+                     friction: str | None = None) -> dict | None:
+    """The summary of a complete run in ``out_dir`` of this scenario, overrides and friction
+    model made by this formsim source tree, else None (then the run must be (re)done)."""
+    summary = output.read_summary(Path(out_dir) / "summary.json")
+    if not (summary and summary.get("complete") is True):
+        return None
+    try:
+        card = _load_card(scenario_path, overrides, friction)
+    except ConfigError:
+        return None
+    return summary if summary.get("provenance") == _provenance(card, scenario_path) else None
+
+
 def _checkpoint_meta(card_id: str, tr: _Trackers) -> dict:
     return {"card_hash": card_id, "trackers": dict(tr.__dict__)}
 
@@ -261,7 +290,8 @@ def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iter
     out.mkdir(parents=True, exist_ok=True)
     run = build_tophat(card, scenario_path)
     sim = run.sim
-    card_id = card_hash(card)
+    provenance = _provenance(card, scenario_path)
+    card_id = f"{provenance['inputs_hash']}-{provenance['formsim_source_hash']}"
     limit = max_steps if max_steps is not None else card.output.max_steps
     history_mm = card.output.history_mm or card.sheet.element_length_mm
     chunk_steps = max(1, int(round(history_mm / (run.punch_speed_sim_mm_s * sim.dt))))
@@ -273,7 +303,8 @@ def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iter
         arrays, meta = output.load_checkpoint(out / CHECKPOINT)
         if meta.get("card_hash") != card_id:
             raise ConfigError(out / CHECKPOINT, "", "", "checkpoint was written for a different "
-                              "scenario or overrides; rerun without --resume")
+                              "scenario, overrides, model cards or formsim version; rerun "
+                              "without --resume")
         sim.state = State.from_arrays(arrays)
         tr = _Trackers(**meta["trackers"])
         resume_time = tr.history_time_s
@@ -340,6 +371,7 @@ def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iter
         if not sheet_vtk.frames or sim.time_phys_s > sheet_vtk.frames[-1][0]:
             _write_frame(run, sheet_vtk, tools_vtk, sim.time_phys_s)
     summary = _summary(run, tr, status_name, out)
+    summary["provenance"] = provenance
     output.write_summary(out / "summary.json", summary)
     for w in summary["warnings"]:
         print(f"formsim: warning: {w}", file=sys.stderr)
