@@ -249,22 +249,29 @@ def findings(rows: list[dict], fit: dict | None) -> list[dict]:
               f"rate hardening alone changes the 50 mm/s force by {hard:+.2%} against 20 mm/s")
     if fit:
         # "misses the other blankholder forces by more than the advanced model's own change would
-        # suggest": the advanced model's own change is that of its friction, measured as the
-        # Coulomb coefficient refitted at each force (refit_mu / mu - 1); the miss is the force
-        # error of the 10 kN coefficient. It holds when at 17.5 and 25 kN the force error is
-        # larger than that friction change and than 10 times the noise floor.
-        adv = {bhf: pick(rows, "table_v20", bhf)["steady_punch_force_N"] for bhf in BHF_KN}
-        err = {bhf: fit["forces_N"][bhf] / adv[bhf] - 1.0 for bhf in BHF_KN}
-        own = {bhf: fit["refit_mu"][bhf] / fit["mu"] - 1.0 for bhf in BHF_KN}
-        zones = {z: [pick(rows, "table_v20", bhf)[f"mu_{z}"] for bhf in BHF_KN]
+        # suggest". The advanced model's own change: that of its local friction coefficients on
+        # the flange (blankholder, die flat), which carry the blankholder force; if they hardly
+        # change, a constant mu looks safe. The miss: the force error of the 10 kN coefficient.
+        # Holds when at 17.5 and 25 kN the miss exceeds the largest relative change of the
+        # flange friction and 10 times the noise floor. (The change of the refitted mu is
+        # reported too but is no yardstick: with the force nearly proportional to mu it is the
+        # force error again.)
+        adv = {bhf: pick(rows, "table_v20", bhf) for bhf in BHF_KN}
+        err = {bhf: fit["forces_N"][bhf] / adv[bhf]["steady_punch_force_N"] - 1.0 for bhf in BHF_KN}
+        refit = {bhf: fit["refit_mu"][bhf] / fit["mu"] - 1.0 for bhf in BHF_KN}
+        zones = {z: [adv[bhf][f"mu_{z}"] for bhf in BHF_KN]
                  for z in ("blankholder", "die_flat", "die_shoulder", "punch_shoulder")}
+        flange = {bhf: max(abs(adv[bhf][f"mu_{z}"] / adv[10.0][f"mu_{z}"] - 1.0)
+                           for z in ("blankholder", "die_flat")) for bhf in BHF_KN}
         floor = 10.0 * noise if math.isfinite(noise) else 0.0
-        ok = all(abs(err[b]) > abs(own[b]) and abs(err[b]) > floor for b in BHF_KN[1:])
-        check("fitted Coulomb misses 17.5 and 25 kN by more than the advanced model's own "
-              "friction change (force error of the 10 kN mu vs the change of the refitted mu)",
-              {"mu": fit["mu"], "force_error": err, "refit_mu": fit["refit_mu"],
-               "friction_change": own, "zone_mu_10_17.5_25kN": zones}, ok,
-              "holds if |force error| > |friction change| and > 10 x noise floor at 17.5 and 25 kN")
+        ok = all(abs(err[b]) > flange[b] and abs(err[b]) > floor for b in BHF_KN[1:])
+        check("fitted Coulomb misses 17.5 and 25 kN by more than the advanced model's own flange "
+              "friction changes (force error of the 10 kN mu vs the largest relative change of "
+              "the blankholder / die-flat mean mu from 10 kN)",
+              {"mu": fit["mu"], "force_error": err, "flange_mu_change": flange,
+               "refit_mu": fit["refit_mu"], "refit_mu_change": refit,
+               "zone_mu_10_17.5_25kN": zones}, ok,
+              "holds if |force error| > flange mu change and > 10 x noise floor at 17.5 and 25 kN")
     return out
 
 

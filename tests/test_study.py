@@ -1,0 +1,57 @@
+"""The study script scenarios/tophat_study.py: its Coulomb-fit runs use the numerics of the
+runs they are fitted to, and the findings' Coulomb-fit rule (issue 6) decides as documented."""
+import importlib.util
+import math
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def study():
+    spec = importlib.util.spec_from_file_location("tophat_study", ROOT / "scenarios" / "tophat_study.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("bhf", [10.0, 17.5, 25.0])
+def test_fit_runs_share_the_numerics_of_the_table_runs(study, bhf):
+    coulomb = dict(study.variant_overrides(study.COARSE, "coulomb_v20", bhf))
+    table = dict(study.variant_overrides(study.COARSE, "table_v20", bhf))
+    assert coulomb["friction.model"] == "coulomb" and table["friction.model"] == "table"
+    shared = {k for k in coulomb | table if not k.startswith(("friction.", "lubricant."))}
+    assert shared and all(coulomb.get(k) == table.get(k) for k in shared), shared
+    assert coulomb["process.blankholder_force_kN"] == bhf
+    with pytest.raises(KeyError):
+        study.variant_overrides(study.COARSE, "no_such_label", bhf)
+
+
+def _rows(forces, flange):
+    """table_v20 rows: steady forces and flange mu per blankholder force."""
+    return [{"label": "table_v20", "mesh": "coarse", "blankholder_force_kN": b,
+             "steady_punch_force_N": f, "mu_blankholder": flange[b], "mu_die_flat": flange[b],
+             "mu_die_shoulder": 0.11, "mu_punch_shoulder": 0.12} for b, f in forces.items()]
+
+
+def _fit_finding(study, errors, flange):
+    adv = {10.0: 5000.0, 17.5: 7500.0, 25.0: 10000.0}
+    fit = {"mu": 0.14, "forces_N": {b: adv[b] * (1.0 + errors[b]) for b in adv},
+           "refit_mu": {b: 0.14 / (1.0 + errors[b]) for b in adv}}
+    found = [f for f in study.findings(_rows(adv, flange), fit) if f["finding"].startswith("fitted Coulomb")]
+    assert len(found) == 1
+    return found[0]
+
+
+def test_coulomb_fit_rule(study):
+    """Holds when the force error of the 10 kN mu exceeds the relative change of the flange mu
+    at both other forces; the reported numbers are those handed in."""
+    flange = {10.0: 0.160, 17.5: 0.158, 25.0: 0.156}          # -1.25 %, -2.5 %
+    f = _fit_finding(study, {10.0: 0.0, 17.5: -0.04, 25.0: -0.05}, flange)
+    assert f["holds"]
+    assert f["value"]["force_error"][25.0] == pytest.approx(-0.05)
+    assert f["value"]["flange_mu_change"][25.0] == pytest.approx(0.025)
+    assert not _fit_finding(study, {10.0: 0.0, 17.5: -0.04, 25.0: -0.02}, flange)["holds"]
+    assert not math.isnan(f["value"]["mu"])
