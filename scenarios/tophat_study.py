@@ -19,8 +19,8 @@
 
 Writes into ``--out``: ``study_summary.csv`` (one row per run), ``coulomb_fit.csv``,
 ``findings.json`` (the thesis' findings, each with its numbers and whether it holds),
-``fig5_4_force_bhf.png``, ``fig5_5_force_amount.png``, ``fig5_7_force_lubricant.png``,
-``fig5_3_mu_along_strip.png``, ``fig5_6_p_lub_along_strip.png`` (+ ``fig5_6_mu_along_strip.png``)
+``fig5_4_force_bhf.png``, ``fig5_4_coulomb_fit.png``, ``fig5_5_force_amount.png``,
+``fig5_7_force_lubricant.png``, ``fig5_3_mu_along_strip.png``, ``fig5_6_p_lub_along_strip.png`` (+ ``fig5_6_mu_along_strip.png``)
 and the run folders. Reruns resume: finished runs are not run again if they are current (made
 by this formsim source tree from the present cards, :func:`formsim.solver.run.finished_summary`).
 """
@@ -306,6 +306,10 @@ def write_outputs(out: Path, rows: list[dict], fit: dict, map_dir: Path) -> list
     overlay({**{f"table {b} kN": pick(rows, "table_v20", b) for b in BHF_KN},
              **{f"Coulomb 0.155, {b} kN": pick(rows, "coulomb_v20", b) for b in BHF_KN}},
             out / "fig5_4_force_bhf.png", "Fig. 5.4: 0.6 g/m^2, 20 mm/s (table vs Coulomb)")
+    overlay({**{f"table {b} kN": pick(rows, "table_v20", b) for b in BHF_KN},
+             **{f"Coulomb {fit['mu']:.4f} (fitted at 10 kN), {b} kN":
+                {"run_dir": out / "fit" / f"bhf={b}_mu={fit['mu']:.5f}"} for b in BHF_KN}},
+            out / "fig5_4_coulomb_fit.png", "Coulomb fitted to the table model at 10 kN (20 mm/s)")
     overlay({"N6130 0.6 g/m^2": pick(rows, "mixed_n6130_0.6_v50", 25.0, "fine"),
              "N6130 2.0 g/m^2": pick(rows, "mixed_n6130_2.0_v50", 25.0, "fine")},
             out / "fig5_5_force_amount.png", "Fig. 5.5: 50 mm/s, 25 kN (0.5 mm mesh)")
