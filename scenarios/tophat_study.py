@@ -10,7 +10,8 @@
 2. ``tophat_study_fine.toml`` (sweep, 0.5 mm elements, 25 kN): the mixed runs again on a mesh
    that resolves the die-shoulder contact (see that card), stroke ``--fine-stroke``, plus the
    20 / 50 mm/s pair with a rate-independent sheet (``models/dc06_rate_independent.toml``) that
-   separates the lubricant's speed effect from the material's rate hardening.
+   separates the lubricant's speed effect from the material's rate hardening, and the same pair
+   with 4.0 g/m^2 (no starvation anywhere).
 3. The table run at 25 kN, 20 mm/s (table_v20 of tophat_study.toml) to ``--map-stroke`` (55 mm)
    for the friction map (Fig. 5.3).
 4. The Coulomb fit: mu whose steady force equals the table model's at 10 kN, 20 mm/s (secant,
@@ -247,6 +248,15 @@ def findings(rows: list[dict], fit: dict | None) -> list[dict]:
               [r50["steady_punch_force_N"], r20["steady_punch_force_N"], d], ok,
               f"die-shoulder mu {r50['mu_die_shoulder']:.4f} vs {r20['mu_die_shoulder']:.4f}; "
               f"rate hardening alone changes the 50 mm/s force by {hard:+.2%} against 20 mm/s")
+    u20, u50 = (pick(rows, f"mixed_n6130_4.0_{v}", 25.0, "fine") for v in ("v20", "v50"))
+    if u20 and u50:
+        d, ok = lower(u50, u20)
+        check("50 mm/s below 20 mm/s at 4.0 g/m^2 (no starvation; full DC06 model): forces [N], "
+              "rel. diff, unstarved fraction of contacts [-]",
+              [u50["steady_punch_force_N"], u20["steady_punch_force_N"], d,
+               output.read_summary(Path(u50["run_dir"]) / "summary.json")["unstarved_fraction"]], ok,
+              f"die-shoulder mu {u50['mu_die_shoulder']:.4f} vs {u20['mu_die_shoulder']:.4f}; "
+              f"flange p_lub {u50['p_lub_die_flat_MPa']:.3f} MPa")
     if fit:
         # "misses the other blankholder forces by more than the advanced model's own change would
         # suggest". The advanced model's own change: that of its local friction coefficients on
