@@ -10,8 +10,12 @@ and cache loading excluded), the three simulations advance *interleaved*, chunk 
 the stroke (``--stroke``, default 25 mm; ``--quick`` 12 mm), so that load from other processes on
 the machine hits all three alike; each chunk is timed on its own. Prints the per-model totals, the CPU cost of the friction
 kernel alone per step (both faces, on the final contact state of the run)
-and, last, one line ``table/coulomb=R1 mixed/coulomb=R2`` (wall-time ratios; thesis: +3 % and
-+50 %; targets <= 1.03 and <= 1.15). Not a test: nothing is asserted.
+the ratios of the per-step wall-time totals and, last, one line ``table/coulomb=R1
+mixed/coulomb=R2``: the median over the rounds of the per-step wall-time ratio of the chunks
+run back to back in that round (thesis: +3 % and +50 %; targets <= 1.03 and <= 1.15). The
+median is the line to quote: on this 2-core VM the totals scatter by +-5 % from run to run
+(0.94-1.08 measured for the table, whose kernel costs 0.7 % of a step), while a slowdown that
+hits one chunk moves the median of some 100 rounds little. Not a test: nothing is asserted.
 """
 from __future__ import annotations
 
@@ -79,24 +83,35 @@ def main() -> None:
     for m, run in runs.items():          # warm-up: compilation / cache load, not timed
         run.sim.run(10)
     active = set(models)
+    rounds = []                          # per round: {model: wall time per step of its chunk}
     while active:
+        timed = {}
         for m in models:
             if m not in active:
                 continue
             sim = runs[m].sim
             sim.update_time_step()
+            before = sim.steps
             t0 = time.perf_counter()
             status = sim.run(args.chunk)
-            wall[m] += time.perf_counter() - t0
+            dt = time.perf_counter() - t0
+            wall[m] += dt
             steps[m] = sim.steps
+            if sim.steps > before:
+                timed[m] = dt / (sim.steps - before)
             if status == STATUS_STROKE_DONE:
                 active.discard(m)
+        if len(timed) == len(models):
+            rounds.append(timed)
     for m in models:
         contact = int(np.count_nonzero(runs[m].sim.state.tool_id >= 0))
         print(f"{m:8s} {wall[m]:8.2f} s  {steps[m]:7d} steps  {1e6 * wall[m] / steps[m]:7.2f} us/step"
               f"  kernel {kernel_cost_us(runs[m]):6.2f} us/step (CPU, {contact} contact points)")
     per = {m: wall[m] / steps[m] for m in models}
-    print(f"table/coulomb={per['table'] / per['coulomb']:.3f} mixed/coulomb={per['mixed'] / per['coulomb']:.3f}")
+    print(f"totals: table/coulomb={per['table'] / per['coulomb']:.3f} "
+          f"mixed/coulomb={per['mixed'] / per['coulomb']:.3f} ({len(rounds)} rounds)")
+    med = {m: float(np.median([r[m] / r["coulomb"] for r in rounds])) for m in ("table", "mixed")}
+    print(f"table/coulomb={med['table']:.3f} mixed/coulomb={med['mixed']:.3f}")
 
 
 if __name__ == "__main__":
