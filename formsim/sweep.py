@@ -215,21 +215,21 @@ def _same_record(stored: dict | None, record: dict) -> bool:
     return bool(stored) and all(stored.get(k) == v for k, v in record.items() if k != "scenario")
 
 
-def _is_complete(folder: Path, record: dict, scenario=None, overrides=None) -> dict | None:
-    """The summary of a finished run with the same record, else None. With ``scenario`` (the
-    default runner) the run must also be of this formsim source tree and the present contents
-    of every card it reads (:func:`formsim.solver.run.finished_summary`)."""
+def _is_complete(folder: Path, record: dict, current: tuple | None = None) -> dict | None:
+    """The summary of a finished run with the same record, else None. With ``current`` =
+    (scenario, overrides) (the default runner) the run must also be of this formsim source tree
+    and the present contents of every card it reads (:func:`formsim.solver.run.finished_summary`)."""
     summary = read_summary(folder / "summary.json")
     stored = read_summary(folder / "variant.json")
     if not (summary and stored) or summary.get("complete") is not True or stored.get("status") != "ok":
         return None
     if not _same_record(stored, record):
         return None
-    if scenario is None:
+    if current is None:
         return summary
     from formsim.solver.run import finished_summary
 
-    return finished_summary(folder, scenario, overrides)
+    return finished_summary(folder, *current)
 
 
 def _can_resume(folder: Path, record: dict) -> bool:
@@ -426,7 +426,7 @@ def run_sweep(card_path: str | Path, out_dir: str | Path, *, overrides: Iterable
     rows: dict[int, dict] = {}
     pending = []
     for v, full, record, scenario_card in plans:
-        done = _is_complete(out / v.name, record, *((scenario, full) if run is None else (None, None)))
+        done = _is_complete(out / v.name, record, (scenario, full) if run is None else None)
         if done is not None:
             rows[v.index] = _row(v, "ok", "", done, None)
         else:

@@ -316,8 +316,9 @@ def rectangle_mesh(length: float, width: float, nx: int, ny: int,
       even nx and ny mirror-symmetric about x = length/2 and y = width/2.
     - ``"crossed"``: four triangles a cell around a node at its centre; (nx + 1)(ny + 1) + nx ny
       nodes, 4 nx ny triangles; mirror-symmetric for every nx, ny, with no preferred diagonal.
-      At equal node count it is as accurate as ``"union"`` (F_Z of the 2D slider: -0.56 % at
-      20 x 20 crossed, 841 nodes; -0.5 % union at 29 x 29, 900 nodes).
+      At equal node count it is as accurate as ``"union"`` (F_Z of the 2D slider against the
+      100 x 100 mesh of the same pattern: -0.55 % at 20 x 20 crossed and -0.52 % union jack at
+      28 x 28, 841 nodes each).
 
     Returns points (n, 2) [mm] (grid node i + (nx + 1) j at (x_i, y_j); for "crossed" the cell
     centres follow, centre of cell (i, j) at (nx + 1)(ny + 1) + i + nx j) and triangles (m, 3)

@@ -3,7 +3,8 @@
 Hamrock's fixed-incline slider and the parallel squeeze film (Table 3.1, eq. 3.26-3.33) at the
 mesh densities the thesis quotes (< 1 % error from 20 resp. 10 elements), the observed order of
 convergence, the 2D squeeze film (union-jack mesh) and slider (crossed mesh) with side
-leakage against 100 x 100 references, and the smooth-surface limit of the flow factors. About 0.5 s in total.
+leakage against 100 x 100 references, and the smooth-surface limit of the flow factors. About
+0.5 s in total.
 """
 from __future__ import annotations
 

@@ -272,7 +272,7 @@ def finished_summary(out_dir, scenario_path, overrides: Iterable = (),
 
 
 def _checkpoint_meta(card_id: str, tr: _Trackers) -> dict:
-    return {"card_hash": card_id, "trackers": dict(tr.__dict__)}
+    return {"run_id": card_id, "trackers": dict(tr.__dict__)}
 
 
 def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iterable = (),
@@ -291,7 +291,7 @@ def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iter
     run = build_tophat(card, scenario_path)
     sim = run.sim
     provenance = _provenance(card, scenario_path)
-    card_id = f"{provenance['inputs_hash']}-{provenance['formsim_source_hash']}"
+    card_id = f"{provenance['inputs_hash']}-{provenance['formsim_source_hash']}"   # checkpoint key
     limit = max_steps if max_steps is not None else card.output.max_steps
     history_mm = card.output.history_mm or card.sheet.element_length_mm
     chunk_steps = max(1, int(round(history_mm / (run.punch_speed_sim_mm_s * sim.dt))))
@@ -301,7 +301,7 @@ def run_scenario(scenario_path: str | Path, out_dir: str | Path, overrides: Iter
     resume_time = None
     if resume:
         arrays, meta = output.load_checkpoint(out / CHECKPOINT)
-        if meta.get("card_hash") != card_id:
+        if meta.get("run_id") != card_id:
             raise ConfigError(out / CHECKPOINT, "", "", "checkpoint was written for a different "
                               "scenario, overrides, model cards or formsim version; rerun "
                               "without --resume")
