@@ -3,10 +3,10 @@
     /tmp/venv/bin/python scenarios/tophat_study.py --out runs/tophat_study [--stroke 30]
         [--fine-stroke 20] [--map-stroke 55] [--workers 2]
 
-1. ``tophat_study.toml`` (sweep, the default 1.25 mm elements): blankholder force 10 / 17.5 / 25 kN x
-   {Coulomb 0.155, table (N6130 0.6 g/m^2), mixed N6130 0.6 and 2.0 g/m^2, mixed PLS100T
-   2.0 g/m^2} x punch speed 20 / 50 mm/s, stroke shortened to ``--stroke`` (the punch force is
-   steady after about 12 mm; steady force = mean over the last third of the stroke).
+1. ``tophat_study.toml`` (sweep, the default 1.25 mm elements): blankholder force 10 / 17.5 /
+   25 kN x {Coulomb 0.155, table (N6130 0.6 g/m^2), mixed N6130 0.6 and 2.0 g/m^2, mixed
+   PLS100T 2.0 g/m^2} x punch speed 20 / 50 mm/s, stroke shortened to ``--stroke`` (the punch
+   force is steady after about 12 mm; steady force = mean over the last third of the stroke).
 2. ``tophat_study_fine.toml`` (sweep, 0.5 mm elements, 25 kN): the mixed runs again on a mesh
    that resolves the die-shoulder contact (see that card), stroke ``--fine-stroke``, plus the
    20 / 50 mm/s pair with a rate-independent sheet (``models/dc06_rate_independent.toml``) that
@@ -15,15 +15,17 @@
 3. The table run at 25 kN, 20 mm/s (table_v20 of tophat_study.toml) to ``--map-stroke`` (55 mm)
    for the friction map (Fig. 5.3).
 4. The Coulomb fit: mu whose steady force equals the table model's at 10 kN, 20 mm/s (secant,
-   :func:`formsim.compare.fit_coulomb`, to 0.1 %), then that mu at 17.5 and 25 kN, and mu refitted
-   at each force (the advanced model's own friction change, against which the miss is judged).
+   :func:`formsim.compare.fit_coulomb`, to 0.1 %; the Coulomb runs are the card's coulomb_v20
+   variant), then that mu at 17.5 and 25 kN, and mu refitted at each force. The miss is judged
+   against the change of the table model's flange friction (see :func:`findings`).
 
 Writes into ``--out``: ``study_summary.csv`` (one row per run), ``coulomb_fit.csv``,
 ``findings.json`` (the thesis' findings, each with its numbers and whether it holds),
 ``fig5_4_force_bhf.png``, ``fig5_4_coulomb_fit.png``, ``fig5_5_force_amount.png``,
-``fig5_7_force_lubricant.png``, ``fig5_3_mu_along_strip.png``, ``fig5_6_p_lub_along_strip.png`` (+ ``fig5_6_mu_along_strip.png``)
-and the run folders. Reruns resume: finished runs are not run again if they are current (made
-by this formsim source tree from the present cards, :func:`formsim.solver.run.finished_summary`).
+``fig5_7_force_lubricant.png``, ``fig5_3_mu_along_strip.png``, ``fig5_6_p_lub_along_strip.png``
+(+ ``fig5_6_mu_along_strip.png``) and the run folders. Reruns resume: finished runs are not run
+again if they are current (made by this formsim source tree from the present cards,
+:func:`formsim.solver.run.finished_summary`).
 """
 from __future__ import annotations
 
@@ -156,7 +158,8 @@ def coulomb_fit(out: Path, targets_N: dict[float, float], stroke_mm: float, prog
     runs and convergence flags."""
 
     def force_at(bhf: float):
-        base = [(k, v) for k, v in variant_overrides(COARSE, "coulomb_v20", bhf) if k != "friction.mu"]
+        base = [(k, v) for k, v in variant_overrides(COARSE, "coulomb_v20", bhf)
+                if k != "friction.mu"]
 
         def force(mu: float) -> float:
             sets = base + [("friction.mu", mu), ("process.stroke_mm", stroke_mm)]
@@ -164,13 +167,11 @@ def coulomb_fit(out: Path, targets_N: dict[float, float], stroke_mm: float, prog
                             progress)["steady_punch_force_N"]
         return force
 
-    def fit_at(bhf: float):
-        return compare.fit_coulomb(lambda mu: force_at(bhf)(round(mu, 5)), targets_N[bhf],
-                                   mu0=0.14, mu1=0.17, rtol=FIT_RTOL)
-
-    fits = {bhf: fit_at(bhf) for bhf in BHF_KN}
+    force = {bhf: force_at(bhf) for bhf in BHF_KN}
+    fits = {bhf: compare.fit_coulomb(lambda mu, f=force[bhf]: f(round(mu, 5)), targets_N[bhf],
+                                     mu0=0.14, mu1=0.17, rtol=FIT_RTOL) for bhf in BHF_KN}
     mu = round(fits[10.0].mu, 5)
-    forces = {bhf: force_at(bhf)(mu) for bhf in BHF_KN}
+    forces = {bhf: force[bhf](mu) for bhf in BHF_KN}
     return {"mu": mu, "force_10kN_N": forces[10.0], "target_10kN_N": targets_N[10.0],
             "converged": all(f.converged for f in fits.values()), "forces_N": forces,
             "refit_mu": {bhf: round(f.mu, 5) for bhf, f in fits.items()},
