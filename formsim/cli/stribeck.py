@@ -113,8 +113,8 @@ def run(tribo, settings, out_dir: Path) -> dict:
           "h_mm": float(h), "alpha_lub": float(a), "mu": float(m), "starved": int(sv)}
          for r in profiles for x, pn, pl, h, a, m, sv in zip(r.x_mm, r.p_nom_MPa, r.p_lub_MPa, r.h_mm,
                                                               r.alpha_lub, r.mu, r.starved)]))
-    _plots(out_dir, base, by_pressure, by_length, profiles,
-           st.inlet_floor_mu(response, settings.p_in_MPa, settings.p_out_MPa))
+    floor = st.inlet_floor_mu(response, settings.p_in_MPa, settings.p_out_MPa)
+    _plots(out_dir, base, by_pressure, by_length, profiles, floor)
     everything = base + profiles + [r for rs in (*by_pressure.values(), *by_length.values()) for r in rs]
     failed = [(r.speed_mm_s, r.residual) for r in everything if not r.converged]
     summary = {
@@ -125,7 +125,7 @@ def run(tribo, settings, out_dir: Path) -> dict:
         "runs": len(everything), "not_converged": failed,
         "max_iterations": max(r.iterations for r in everything),
         "mu_boundary_limit": base[0].mu_mean, "mu_at_max_speed": base[-1].mu_mean,
-        "mu_inlet_floor": st.inlet_floor_mu(response, settings.p_in_MPa, settings.p_out_MPa),
+        "mu_inlet_floor": floor,
         "transition_L_base": st.transition_L(base),
         "transition_L_by_dp_nom_MPa": {str(k): st.transition_L(v) for k, v in by_pressure.items()},
         "transition_L_by_length_mm": {str(k): st.transition_L(v) for k, v in by_length.items()},

@@ -288,7 +288,7 @@ def _fixed_point(G, p, atol: float, max_iter: int, aitken_iter: int = 100):
 def inlet_floor_mu(response: BoundaryResponse, p_in_MPa: float = 5.0, p_out_MPa: float = 50.0) -> float:
     """High-speed limit of mu_mean [-] of the test case: p_lub = 0 at the inlet, so the asperities
     keep carrying p_in and mu(x) -> mu_b(p_in) p_in / p_nom(x); averaged over the linear rise,
-    mu_b(p_in) p_in ln(p_out / p_in) / (p_out - p_in) (p_in / p_out for equal pressures).
+    mu_b(p_in) p_in ln(p_out / p_in) / (p_out - p_in) (mu_b(p_in) for equal pressures).
     Lubricant shear is left out (a small part at the thesis' speeds)."""
     mu_in = float(response.at(np.array([p_in_MPa]))[0][0])
     if math.isclose(p_out_MPa, p_in_MPa):

@@ -69,7 +69,7 @@ BOUNDS = {
     # independent of [friction] reynolds_every (solve-call counts over solve-call counts,
     # history samples over history samples).
     "unresolved_lubrication_fraction": 0.6,
-    "lubricated_lookup_fraction": 0.01,
+    "unstarved_contact_fraction": 0.01,
 }
 
 HISTORY_COLUMNS = ("time_s", "time_sim_s", "step", "punch_displacement_mm", "punch_force_N",
@@ -468,7 +468,7 @@ def _warnings(s: dict) -> list[str]:
                  "below the table's lowest pressure is taken from that pressure")
     n_lub = c.get("lubricated_nodes", 0)
     unresolved = c.get("lubricated_nodes_unresolved", 0)
-    if (s.get("unstarved_fraction", 0.0) > BOUNDS["lubricated_lookup_fraction"]
+    if (s.get("unstarved_fraction", 0.0) > BOUNDS["unstarved_contact_fraction"]
             and unresolved > BOUNDS["unresolved_lubrication_fraction"] * n_lub):
         w.append(f"mixed friction: {unresolved / n_lub:.0%} of the lubricated contact nodes were in "
                  "zones of one or two nodes, too short for a lubricant pressure (refine "
