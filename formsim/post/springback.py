@@ -14,8 +14,8 @@ channel at the punch corner, and at the die corner between the wall and the flan
 opened wall gives theta1 > 90 whichever way the channel is drawn.
 
 How formsim finds the bottom, the wall and the flange on a polyline (a choice: the official
-figure with the positions of A, B, E, F could not be retrieved, see the issue 15 report): the
-polyline runs from the symmetry line outward; the two bends are the two runs of nodes whose
+figure with the positions of A, B, E, F could not be retrieved, see docs/physics.md "Springback
+(after the stroke)"): the polyline runs from the symmetry line outward; the two bends are the two runs of nodes whose
 discrete curvature exceeds ``bend_curvature_1_mm`` with the largest total turning angle (the
 material on the punch and die radii, curvature about 1/5.4 1/mm in B3, against below 0.02 1/mm
 of a curled sidewall). Bottom: the nodes before the first bend; sidewall: between the bends;

@@ -1,9 +1,9 @@
 """Springback: the strip without its tools brought to static equilibrium (implicit Newton).
 
 After the stroke the tools are removed and the strip finds the shape in which its internal
-forces balance without them (DESIGN.md, "Springback"). The state of the explicit end of
-stroke (positions, director rotations, element and integration-point state) is the start;
-the load taken away is that state's internal force vector f_0 = f_int(x_end): on the free
+forces balance without them (docs/physics.md, "Springback (after the stroke)"). The state of
+the explicit end of stroke (positions, director rotations, element and integration-point
+state) is the start; the load taken away is that state's internal force vector f_0 = f_int(x_end): on the free
 DOFs it equals the contact and friction forces of the tools plus the inertia forces of the
 explicit end state, so the out-of-balance of the dynamic end state is removed with the tools.
 f_0 is unloaded in increments, f_ext(lam) = (1 - lam) f_0, lam = 0 -> 1, and every increment
