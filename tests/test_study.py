@@ -19,19 +19,19 @@ def study():
 
 @pytest.mark.parametrize("bhf", [10.0, 17.5, 25.0])
 def test_fit_runs_share_the_numerics_of_the_table_runs(study, bhf):
-    coulomb = dict(study.variant_overrides(study.COARSE, "coulomb_v20", bhf))
-    table = dict(study.variant_overrides(study.COARSE, "table_v20", bhf))
+    coulomb = dict(study.variant_overrides(study.STUDY, "coulomb_v20", bhf))
+    table = dict(study.variant_overrides(study.STUDY, "table_v20", bhf))
     assert coulomb["friction.model"] == "coulomb" and table["friction.model"] == "table"
     shared = {k for k in coulomb | table if not k.startswith(("friction.", "lubricant."))}
     assert shared and all(coulomb.get(k) == table.get(k) for k in shared), shared
     assert coulomb["process.blankholder_force_kN"] == bhf
     with pytest.raises(KeyError):
-        study.variant_overrides(study.COARSE, "no_such_label", bhf)
+        study.variant_overrides(study.STUDY, "no_such_label", bhf)
 
 
 def _rows(forces, flange):
     """table_v20 rows: steady forces and flange mu per blankholder force."""
-    return [{"label": "table_v20", "mesh": "coarse", "blankholder_force_kN": b,
+    return [{"label": "table_v20", "blankholder_force_kN": b,
              "steady_punch_force_N": f, "mu_blankholder": flange[b], "mu_die_flat": flange[b],
              "mu_die_shoulder": 0.11, "mu_punch_shoulder": 0.12} for b, f in forces.items()]
 

@@ -93,7 +93,15 @@ def parameter_study_figure(x: np.ndarray, series: Mapping[str, np.ndarray], *, x
                            y_quantity: str, title: str | None = None, note: str | None = None) -> Figure:
     """The figure of :func:`plot_parameter_study`."""
     fig = Figure(figsize=(6.4, 4.8), layout="constrained")
-    ax = fig.subplots()
+    _series_axes(fig.subplots(), x, series, x_quantity, y_quantity)
+    if title:
+        fig.axes[0].set_title(title, fontsize=10)
+    if note:
+        fig.supxlabel(note, fontsize=8)
+    return fig
+
+
+def _series_axes(ax, x, series: Mapping[str, np.ndarray], x_quantity: str, y_quantity: str) -> None:
     for k, (label, y) in enumerate(series.items()):
         # each series its own marker and line style, the first filled and the later ones hollow
         # and smaller, so that series with equal values stay visible on top of each other
@@ -105,11 +113,31 @@ def parameter_study_figure(x: np.ndarray, series: Mapping[str, np.ndarray], *, x
     ax.grid(True, alpha=0.3)
     if series:
         ax.legend(fontsize=8)
+
+
+def parameter_panels_figure(x: np.ndarray, panels: Mapping[str, Mapping[str, np.ndarray]], *,
+                            x_quantity: str, title: str | None = None, note: str | None = None) -> Figure:
+    """Several results against one process parameter, one panel each, side by side.
+
+    panels: y-axis label with unit -> series (label -> (m,) values at x); a series keeps its
+    marker and line style in every panel (as in :func:`parameter_study_figure`).
+    """
+    fig = Figure(figsize=(4.8 * max(1, len(panels)), 4.6), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(1, max(1, len(panels))))
+    for ax, (y_quantity, series) in zip(axes, panels.items()):
+        _series_axes(ax, x, series, x_quantity, y_quantity)
     if title:
-        ax.set_title(title, fontsize=10)
+        fig.suptitle(title, fontsize=10)
     if note:
         fig.supxlabel(note, fontsize=8)
     return fig
+
+
+def plot_parameter_panels(x: np.ndarray, panels: Mapping[str, Mapping[str, np.ndarray]], path: str | Path, *,
+                          x_quantity: str, title: str | None = None, note: str | None = None) -> Path:
+    """:func:`parameter_panels_figure` written to ``path`` (e.g. springback angles against the
+    blankholder force, per friction model)."""
+    return _save(parameter_panels_figure(x, panels, x_quantity=x_quantity, title=title, note=note), path)
 
 
 def plot_parameter_study(x: np.ndarray, series: Mapping[str, np.ndarray], path: str | Path, *,
