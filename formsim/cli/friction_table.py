@@ -45,7 +45,7 @@ def add_parser(sub) -> None:
         "tribosystem card on a grid of nominal pressure x bulk strain and write it as .npz or as a "
         "friction table for LS-DYNA (.k), Abaqus (.inp), OpenRadioss (.rad) or CSV: one table per "
         "strain, all in the file named by --out, IDs from --table-id on in steps of a power of ten "
-        "above the number of pressures (44 pressures: 1000, 1100, ...). The format follows the "
+        "above the number of pressures (48 pressures: 1000, 1100, ...). The format follows the "
         "suffix of --out unless --format is given.",
         epilog=example_epilog(
             "formsim friction-table models/tribosystems/dc06_n6130.toml --out dc06.npz --plot dc06.png",
@@ -55,10 +55,11 @@ def add_parser(sub) -> None:
     p.add_argument("--out", required=True, metavar="FILE",
                    help="the file to write; its suffix gives the format (.npz .csv .k .inp .rad)")
     p.add_argument("--pressures", default=None, metavar="P1,P2,...",
-                   help="nominal pressures [MPa], increasing (default: the forming runs' 44 from "
-                        "0.05 to 250, log-spaced)")
+                   help="nominal pressures [MPa], increasing (default: the forming runs' 48 from "
+                        "0.05 to 500, log-spaced)")
     p.add_argument("--strains", default=None, metavar="E1,E2,...",
-                   help=f"bulk strains [-], increasing, at most {MAX_STRAIN:g} (default: 0, 0.05, ..., 0.5)")
+                   help=f"bulk strains [-], increasing, at most {MAX_STRAIN:g} (default: the forming runs' 21 "
+                        "from 0 to 0.5, graded: 0.0125 steps to 0.1, 0.025 to 0.3, 0.05 to 0.5)")
     p.add_argument("--format", default=None, choices=FORMATS,
                    help="output format (default: from the suffix of --out)")
     p.add_argument("--table-id", type=int, default=None, metavar="ID",

@@ -89,7 +89,7 @@ class ExportTable:
 def id_stride(n_pressure: int) -> int:
     """Distance between the IDs of consecutive tables of a file: the smallest power of ten above
     ``n_pressure``, so that an LS-DYNA table's curves (ID + 1 ... ID + n_pressure) never reach
-    the next table's ID (44 pressures: 1000, 1100, 1200, ...)."""
+    the next table's ID (48 pressures: 1000, 1100, 1200, ...)."""
     return 10 ** len(str(int(n_pressure)))
 
 
