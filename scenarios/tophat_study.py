@@ -99,18 +99,21 @@ def pick(rows, label: str, bhf: float) -> dict | None:
 
 
 def strip_profile(run_dir, face: str = "bottom") -> dict[str, np.ndarray]:
-    """Last VTK frame of a run along the strip: s_mm, mu, p_lub_MPa, p_nom_MPa, regime on one
-    face (values NaN where the face has no contact)."""
+    """Last VTK frame of a run along the strip, one value per contact point (the frame's cell
+    data): s_mm (the cell's centre), mu, p_lub_MPa, p_nom_MPa, regime on one face (NaN where
+    the face has no contact)."""
     import meshio
 
     frames = output.read_pvd(Path(run_dir) / "sheet.pvd")
-    data = meshio.read(Path(run_dir) / frames[-1][1]).point_data
-    n = data["s_mm"].size // 2
-    contact = data[f"p_nom_{face}_MPa"][:n] > 0.0
-    prof = {"s_mm": data["s_mm"][:n]}
+    mesh = meshio.read(Path(run_dir) / frames[-1][1])
+    cells = {k: v[0] for k, v in mesh.cell_data.items()}
+    n = mesh.point_data["s_mm"].size // 2           # band points per face; n - 1 cells
+    s_pts = mesh.point_data["s_mm"][:n]
+    contact = cells[f"p_nom_{face}_MPa"] > 0.0
+    prof = {"s_mm": 0.5 * (s_pts[:-1] + s_pts[1:])}
     for key, name in (("mu", f"mu_{face}"), ("p_lub_MPa", f"p_lub_{face}_MPa"),
                       ("p_nom_MPa", f"p_nom_{face}_MPa"), ("regime", f"regime_{face}")):
-        prof[key] = np.where(contact, data[name][:n], np.nan)
+        prof[key] = np.where(contact, cells[name], np.nan)
     return prof
 
 

@@ -55,3 +55,29 @@ def test_coulomb_fit_rule(study):
     assert f["value"]["flange_mu_change"][25.0] == pytest.approx(0.025)
     assert not _fit_finding(study, {10.0: 0.0, 17.5: -0.04, 25.0: -0.02}, flange)["holds"]
     assert not math.isnan(f["value"]["mu"])
+
+
+def _sb_rows(study, theta1):
+    """springback rows: theta1 per (friction, blankholder force, replicate), theta2 = 180 - theta1."""
+    return [{"friction": n, "blankholder_force_kN": b, "replicate": int(r), "theta1_deg": t,
+             "theta2_deg": 180.0 - t} for (n, b, r), t in theta1.items()]
+
+
+def test_springback_finding_is_judged_against_the_replicate_noise_floor(study):
+    """A model's springback differs from the Coulomb fit's only where the difference exceeds the
+    largest |replicate - run| at the replicate force (here 0.05 deg)."""
+    base = {(n, b, False): 100.0 for n in study.SPRINGBACK for b in study.BHF_KN}
+    rep = {(n, study.SPRINGBACK_REPLICATE_KN, True): 100.0 + (0.05 if n == "table" else 0.0)
+           for n in study.SPRINGBACK}
+    theta = base | rep
+    assert study.springback_noise(_sb_rows(study, theta)) == pytest.approx(
+        {"theta1_deg": 0.05, "theta2_deg": 0.05})
+    found = {f["finding"].split(": ")[1].split(" changes")[0]: f
+             for f in study.springback_findings(_sb_rows(study, theta))}
+    assert not found["table"]["holds"] and not found["mixed_n6130_0.6"]["holds"]
+    theta[("table", 25.0, False)] = 100.2                   # 0.2 deg > 0.05 deg at 25 kN only
+    found = {f["finding"].split(": ")[1].split(" changes")[0]: f
+             for f in study.springback_findings(_sb_rows(study, theta))}
+    assert found["table"]["holds"] and not found["mixed_n6130_0.6"]["holds"]
+    assert found["table"]["value"]["forces_beyond_noise_kN"]["theta1_deg"] == [25.0]
+    assert found["table"]["value"]["difference_deg"]["theta1_deg"][25.0] == pytest.approx(0.2)

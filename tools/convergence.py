@@ -9,7 +9,7 @@ p = log2((F_1 - F_2) / (F_2 - F_3)) and the Richardson extrapolation F_inf = F_3
     python tools/convergence.py [--out runs/mesh_study] [--workers 2] [--set k=v]...
 
 ``--set`` (any scenario override, e.g. ``sheet.thickness_points=11``) makes the other studies
-of the closing note (give each its own ``--out``).
+of the README's section "Discretisation error" (give each its own ``--out``).
 """
 from __future__ import annotations
 
