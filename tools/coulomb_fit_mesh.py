@@ -1,0 +1,88 @@
+"""The study's Coulomb fit on another mesh: how much of its miss is discretisation error.
+
+    python tools/coulomb_fit_mesh.py --element-length 0.625 [--out runs/coulomb_fit_mesh]
+        [--stroke 30] [--workers 2]
+
+Runs the table model (the ``table_v20`` variant of ``scenarios/tophat_study.toml``) at 10 /
+17.5 / 25 kN with ``sheet.element_length_mm`` set, fits the Coulomb mu to its 10 kN steady force
+(secant to the study's tolerance, the ``coulomb_v20`` variant with mu changed, exactly as
+``scenarios/tophat_study.py`` does on the default mesh), runs that mu at the three forces and
+prints the table forces [N], mu and the miss F_coulomb / F_table - 1 per force. Finished runs in
+``--out`` are reused while current (:func:`formsim.runner.finished_summary`).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib.util
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _study():
+    spec = importlib.util.spec_from_file_location("tophat_study", ROOT / "scenarios" / "tophat_study.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def _force(out: str, sets: list) -> float:
+    from formsim.runner import finished_summary, run_scenario
+
+    st = _study()
+    done = finished_summary(out, st.SCENARIO, sets, None)
+    summary = done if done is not None else run_scenario(st.SCENARIO, out, sets, progress=False)
+    return summary["steady_punch_force_N"]
+
+
+def _table(job) -> float:
+    out, bhf, h, stroke = job
+    st = _study()
+    sets = st.variant_overrides(st.STUDY, "table_v20", bhf)
+    return _force(f"{out}/table_bhf={bhf}", sets + [("process.stroke_mm", stroke), ("sheet.element_length_mm", h)])
+
+
+def _coulomb(job) -> float:
+    out, bhf, mu, h, stroke = job
+    st = _study()
+    sets = [(k, v) for k, v in st.variant_overrides(st.STUDY, "coulomb_v20", bhf) if k != "friction.mu"]
+    sets += [("friction.mu", mu), ("process.stroke_mm", stroke), ("sheet.element_length_mm", h)]
+    return _force(f"{out}/coulomb_bhf={bhf}_mu={mu:.5f}", sets)
+
+
+def main() -> int:
+    from formsim import compare
+
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--element-length", type=float, required=True, help="element length [mm]")
+    ap.add_argument("--out", default="runs/coulomb_fit_mesh")
+    ap.add_argument("--stroke", type=float, default=30.0, help="stroke [mm] (the study's)")
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    st = _study()
+    h, stroke = args.element_length, args.stroke
+    out = str(Path(args.out) / f"element_length_mm={h}")
+    with ProcessPoolExecutor(args.workers) as ex:
+        table = dict(zip(st.BHF_KN, ex.map(_table, [(out, b, h, stroke) for b in st.BHF_KN])))
+        first = dict(zip((0.14, 0.17), ex.map(_coulomb, [(out, 10.0, m, h, stroke) for m in (0.14, 0.17)])))
+
+        def force(mu: float) -> float:
+            mu = round(mu, 5)
+            if mu not in first:
+                first[mu] = _coulomb((out, 10.0, mu, h, stroke))
+            return first[mu]
+
+        fit = compare.fit_coulomb(force, table[10.0], mu0=0.14, mu1=0.17, rtol=st.FIT_RTOL)
+        mu = round(fit.mu, 5)
+        coulomb = dict(zip(st.BHF_KN, ex.map(_coulomb, [(out, b, mu, h, stroke) for b in st.BHF_KN])))
+    print(f"element length {h} mm, stroke {stroke} mm; Coulomb mu fitted at 10 kN: {mu:.5f} "
+          f"(converged: {fit.converged})")
+    print(f"{'BHF [kN]':>9} {'table [N]':>10} {'Coulomb [N]':>12} {'miss':>8}")
+    for b in st.BHF_KN:
+        print(f"{b:9.1f} {table[b]:10.1f} {coulomb[b]:12.1f} {coulomb[b] / table[b] - 1.0:+8.2%}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
