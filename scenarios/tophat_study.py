@@ -436,7 +436,9 @@ def findings(rows: list[dict], fit: dict | None, springback: list[dict] | None =
               {"mu": fit["mu"], "force_error": err, "flange_mu_change": flange,
                "refit_mu": fit["refit_mu"], "refit_mu_change": refit,
                "zone_mu_10_17.5_25kN": zones}, ok,
-              "holds if |force error| > flange mu change and > 10 x noise floor at 17.5 and 25 kN")
+              "holds if |force error| > flange mu change and > 10 x noise floor at 17.5 and 25 kN; "
+              "on this mesh only: the miss shrinks under refinement (tools/coulomb_fit_mesh.py, "
+              "README 'Studies')")
     if springback:
         out.extend(springback_findings(springback))
     for s in stribeck or ():
@@ -504,7 +506,9 @@ def springback_findings(rows: list[dict]) -> list[dict]:
                               "forces_beyond_noise_kN": beyond},
                     "holds": any(beyond.values()),
                     "note": "difference = model - Coulomb fit at each blankholder force; noise floor = "
-                            f"largest |replicate - run| at {SPRINGBACK_REPLICATE_KN} kN (time step -1 %)"})
+                            f"largest |replicate - run| at {SPRINGBACK_REPLICATE_KN} kN (time step -1 %); "
+                            "on this mesh only: the angles move by 2-4 deg on 0.625 mm elements and the "
+                            "difference follows the Coulomb fit's force miss (README 'Studies')"})
     return out
 
 
