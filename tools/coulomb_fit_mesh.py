@@ -13,6 +13,7 @@ prints the table forces [N], mu and the miss F_coulomb / F_table - 1 per force. 
 from __future__ import annotations
 
 import argparse
+import functools
 import importlib.util
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -20,7 +21,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
+@functools.cache
 def _study():
+    """scenarios/tophat_study.py as a module (loaded once per process)."""
     spec = importlib.util.spec_from_file_location("tophat_study", ROOT / "scenarios" / "tophat_study.py")
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
