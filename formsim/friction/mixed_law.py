@@ -61,6 +61,7 @@ S_H_PREV = 1     # film h^{n-2} [mm]
 S_CELL = 2       # columns S_CELL, S_CELL + 1: the point's last table cell
 S_LEVEL = 4      # lowest contact level s [mm] the point has reached (irreversible flattening)
 S_EPS = 5        # strain at which the film of a point out of contact was last evaluated [-]
+                 # (-1 while in contact: the skip test reads this column alone)
 S_TOOL = 6       # the tool the point last touched (its table gives the film out of contact)
 N_STATE = 7
 #: output columns beyond those of the table law
@@ -70,22 +71,6 @@ OUTPUTS = (Output("mu", "-", OUT_MU, zone=True), Output("regime", "-", OUT_REGIM
            Output("alpha", "-", OUT_ALPHA), Output("h", "um", OUT_H, scale=1e3),
            Output("tau_sol", "MPa", OUT_TAU_SOL), Output("p_lub", "MPa", OUT_P_LUB, zone=True),
            Output("tau_lub", "MPa", OUT_TAU_LUB))
-
-
-@njit(inline="always")
-def _boundary_and_film(params, k, p_sol, eps, state, i):
-    """(mu_b [-], film h [mm], alpha_lub [-], clamp flags) of point i from tool k's table at
-    (p_sol [MPa], eps [-]); stores the point's table cell and, with irreversible flattening, its
-    lowest contact level (state columns S_CELL, S_LEVEL)."""
-    mu_b, level, ci, ce, flags = table_lookup(params, k, p_sol, eps, int(state[i, S_CELL]),
-                                              int(state[i, S_CELL + 1]))
-    state[i, S_CELL] = ci
-    state[i, S_CELL + 1] = ce
-    if params[k, H_FLATTEN] != 0.0:
-        level = min(level, state[i, S_LEVEL])
-        state[i, S_LEVEL] = level
-    h, alpha_lub = film_lookup(params, k, level)
-    return mu_b, h, alpha_lub, flags
 
 
 @njit(LAW_SIGNATURE)
@@ -101,22 +86,38 @@ def mixed_law(p_nom, eps_eq, v_slide, temperature, tool_id, dt_phys, params, lub
     n_out = out.shape[1]
     for i in range(n):
         k = tool_id[i]
-        if k < 0 and out[i, OUT_REGIME] == REGIME_NONE and eps_eq[i] == state[i, S_EPS]:
+        if k < 0 and eps_eq[i] == state[i, S_EPS]:
             continue   # out of contact now and before, strain unchanged: film and zeros stand
         for c in range(n_out):
             out[i, c] = 0.0
         if k < 0:
             state[i, S_EPS] = eps_eq[i]
-            _, h, _, _ = _boundary_and_film(params, int(state[i, S_TOOL]), 0.0, eps_eq[i], state, i)
+            k = int(state[i, S_TOOL])
+            _, level, ci, ce, _ = table_lookup(params, k, 0.0, eps_eq[i], int(state[i, S_CELL]),
+                                               int(state[i, S_CELL + 1]))
+            state[i, S_CELL] = ci
+            state[i, S_CELL + 1] = ce
+            if params[k, H_FLATTEN] != 0.0:
+                level = min(level, state[i, S_LEVEL])
+                state[i, S_LEVEL] = level
+            h, _ = film_lookup(params, k, level)
             state[i, S_H_PREV] = h
             state[i, S_H] = h
             continue
         state[i, S_TOOL] = k
+        state[i, S_EPS] = -1.0   # in contact: the film out of contact is to be evaluated again
         pn = p_nom[i]
         p_lub = lub[i, L_P_LUB]
         tau_lub = lub[i, L_TAU_LUB]
         active = lub[i, L_ACTIVE] != 0.0
-        mu_b, h, alpha_lub, flags = _boundary_and_film(params, k, pn - p_lub, eps_eq[i], state, i)
+        mu_b, level, ci, ce, flags = table_lookup(params, k, pn - p_lub, eps_eq[i],
+                                                  int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
+        state[i, S_CELL] = ci
+        state[i, S_CELL + 1] = ce
+        if params[k, H_FLATTEN] != 0.0:
+            level = min(level, state[i, S_LEVEL])
+            state[i, S_LEVEL] = level
+        h, alpha_lub = film_lookup(params, k, level)
         count_lookup(counters, pn - p_lub, flags)
         _, tau_sol, _, mu = decompose_kernel(pn, p_lub, mu_b, tau_lub, alpha_lub)
         out[i, OUT_MU] = mu

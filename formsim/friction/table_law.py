@@ -109,7 +109,7 @@ def stack_rows(rows: list[np.ndarray]) -> np.ndarray:
     return np.ascontiguousarray(out)
 
 
-@njit
+@njit(inline="always")
 def _locate(params, k, grid0, n, x, guess):
     """Cell index i and weight t in [0, 1] of x on the increasing grid params[k, grid0 : grid0 +
     n], clamped to the grid; third value True if x was outside it. The search walks from the cell
@@ -138,7 +138,7 @@ CLAMP_P_LOW = 2
 CLAMP_EPS = 4
 
 
-@njit
+@njit(inline="always")
 def table_lookup(params, k, p, eps, cell_p, cell_e):
     """Bilinear interpolation of the packed row params[k] at (p [MPa], eps [-]), clamped.
 
@@ -174,7 +174,7 @@ def table_lookup(params, k, p, eps, cell_p, cell_e):
     return mu, level, i, j, flags
 
 
-@njit
+@njit(inline="always")
 def film_lookup(params, k, s):
     """(h [mm], alpha_lub [-]) at the contact level s [mm] from the film table packed in row k:
     :func:`formsim.lubrication.film.film_kernel` (Hol 2013 eq. 3.7-3.9, 3.12)."""
@@ -182,8 +182,7 @@ def film_lookup(params, k, s):
     n_e = int(params[k, H_NE])
     n_f = int(params[k, H_NF])
     a = H_HEAD + n_p + n_e + len(TABLE_FIELDS) * n_p * n_e
-    return film_kernel(s, params[k, H_Z0], params[k, H_DZ], params[k, a:a + n_f],
-                       params[k, a + n_f:a + 2 * n_f])
+    return film_kernel(s, params[k, H_Z0], params[k, H_DZ], params, k, a, n_f)
 
 
 @njit(inline="always")

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable
 
 import numpy as np
@@ -44,13 +45,18 @@ class FilmTable:
 
     cdf[0] = 0 at the lowest height and cdf[-1] = 1 at the highest; void[i] = int_-inf^z_i F dz
     = int_-inf^z_i (z_i - z) phi dz, integrated exactly from the piecewise-linear F. The arrays
-    are plain float64 so that jitted code can call :func:`film_kernel` with them.
+    are plain float64; :attr:`packed` holds both in one row for :func:`film_kernel`.
     """
 
     z0: float
     dz: float
     cdf: np.ndarray
     void: np.ndarray
+
+    @cached_property
+    def packed(self) -> np.ndarray:
+        """(1, 2 n) float64: cdf then void in one row, the layout :func:`film_kernel` reads."""
+        return np.ascontiguousarray(np.concatenate([self.cdf, self.void])[None, :])
 
     @property
     def z_max(self) -> float:
@@ -99,35 +105,39 @@ class FilmTable:
                             n or min(z.size, 4001))
 
 
-@njit
-def film_kernel(s, z0, dz, cdf, void):
+@njit(inline="always")
+def film_kernel(s, z0, dz, tab, k, a, n):
     """(h [mm], alpha_lub [-]) at the contact level s = d - U [mm] (Hol 2013 eq. 3.9, 3.12).
 
-    z0 [mm], dz [mm], cdf [-], void [mm]: the arrays of a :class:`FilmTable`. Below the lowest
-    height there are no pockets: (0, 0). Above the highest the film is the full gap (alpha_lub 1).
+    z0 [mm], dz [mm]: the grid of a :class:`FilmTable`; its cdf F [-] and void volume V [mm]
+    are read in place from row k of the 2D array ``tab``: F at tab[k, a : a + n], V at
+    tab[k, a + n : a + 2 n] (:attr:`FilmTable.packed` with k = a = 0, or a friction-table row of
+    :mod:`formsim.friction.table_law`). Reading in place, not through views, keeps the forming
+    laws free of array reference counting per point. Below the lowest height there are no
+    pockets: (0, 0). Above the highest the film is the full gap (alpha_lub 1).
     """
-    n = cdf.shape[0]
     t = (s - z0) / dz
     if t <= 0.0:
         return 0.0, 0.0
     if t >= n - 1:
-        return void[n - 1] + (s - z0 - dz * (n - 1)), 1.0
+        return tab[k, a + n + n - 1] + (s - z0 - dz * (n - 1)), 1.0
     i = int(t)
     if i > n - 2:
         i = n - 2
     tau = s - (z0 + dz * i)
-    slope = (cdf[i + 1] - cdf[i]) / dz
-    F = cdf[i] + slope * tau
-    V = void[i] + cdf[i] * tau + 0.5 * slope * tau * tau
+    c0 = tab[k, a + i]
+    slope = (tab[k, a + i + 1] - c0) / dz
+    F = c0 + slope * tau
+    V = tab[k, a + n + i] + c0 * tau + 0.5 * slope * tau * tau
     if F <= 0.0:
         return 0.0, 0.0
     return V / F, F
 
 
 @njit
-def _film_thickness(s, z0, dz, cdf, void, h, alpha_lub):
+def _film_thickness(s, z0, dz, tab, n, h, alpha_lub):
     for i in range(s.shape[0]):
-        h[i], alpha_lub[i] = film_kernel(s[i], z0, dz, cdf, void)
+        h[i], alpha_lub[i] = film_kernel(s[i], z0, dz, tab, 0, 0, n)
 
 
 def film_thickness(table: FilmTable, d_mm, U_mm) -> tuple[np.ndarray, np.ndarray]:
@@ -142,7 +152,7 @@ def film_thickness(table: FilmTable, d_mm, U_mm) -> tuple[np.ndarray, np.ndarray
         raise ValueError("film_thickness: d and U must be finite")
     h = np.empty_like(flat)
     a = np.empty_like(flat)
-    _film_thickness(flat, table.z0, table.dz, table.cdf, table.void, h, a)
+    _film_thickness(flat, table.z0, table.dz, table.packed, table.cdf.size, h, a)
     return h.reshape(s.shape), a.reshape(s.shape)
 
 
@@ -159,7 +169,7 @@ def is_starved(h_required_mm, h_applied_mm) -> np.ndarray:
     return np.asarray(h_required_mm, dtype=np.float64) > np.asarray(h_applied_mm, dtype=np.float64)
 
 
-@njit
+@njit(inline="always")
 def decompose_kernel(p_nom, p_lub, mu_b, tau_lub, alpha_lub):
     """Scheme 3.1 at one point: (p_sol [MPa], tau_sol [MPa], tau_tot [MPa], mu [-]).
 

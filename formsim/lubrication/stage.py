@@ -150,12 +150,13 @@ def reynolds_1d_stage(coord, conn, p_nom, v_slide, tool_id, dt_phys, params, set
     n_active = 0
     for i in range(n):
         k = tool_id[i]
-        h[i] = film[i, 0]
-        if k >= 0 and film[i, 0] <= params[k, SP_HAPPLIED]:
-            key[i] = k
-            n_active += 1
-        else:
-            key[i] = -1
+        key[i] = -1
+        h[i] = 0.0   # read only inside zones: the film row of a point out of contact stays untouched
+        if k >= 0:
+            h[i] = film[i, 0]
+            if h[i] <= params[k, SP_HAPPLIED]:
+                key[i] = k
+                n_active += 1
     n_zones, n_subs = zone_walk(key, h, zones, subs)
     g = work[W_G]
     tau1 = work[W_TAU1]
@@ -199,11 +200,6 @@ def reynolds_1d_stage(coord, conn, p_nom, v_slide, tool_id, dt_phys, params, set
         wall_shear_1d_subzones_kernel(x, h, v1, v2, eta, g, key, subs, n_subs, tau1,
                                       work[W_TAU2])
     for i in range(n):
-        lub[i, L_ZONE] = -1.0
-    for z in range(n_zones):
-        for i in range(zones[z, Z_FIRST], zones[z, Z_LAST] + 1):
-            lub[i, L_ZONE] = zones[z, Z_FIRST]
-    for i in range(n):
         k = tool_id[i]
         pn = p_nom[i]
         active = key[i] >= 0
@@ -236,6 +232,10 @@ def reynolds_1d_stage(coord, conn, p_nom, v_slide, tool_id, dt_phys, params, set
         lub[i, L_TAU_LUB] = tau_lub
         lub[i, L_ACTIVE] = 1.0 if active else 0.0
         lub[i, L_P_REYNOLDS] = sstate[i, SS_P_REYNOLDS] if k >= 0 else 0.0
+        lub[i, L_ZONE] = -1.0
+    for z in range(n_zones):
+        for i in range(zones[z, Z_FIRST], zones[z, Z_LAST] + 1):
+            lub[i, L_ZONE] = zones[z, Z_FIRST]
 
 
 def chain_connectivity(n: int) -> np.ndarray:
