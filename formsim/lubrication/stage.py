@@ -201,6 +201,8 @@ def reynolds_1d_stage(coord, conn, p_nom, v_slide, tool_id, dt_phys, params, set
                                       work[W_TAU2])
     for i in range(n):
         k = tool_id[i]
+        if k < 0 and lub[i, L_ACTIVE] == 0.0:
+            continue   # out of contact and not lubricated before: its zeros (and zone -1) stand
         pn = p_nom[i]
         active = key[i] >= 0
         p_lub = sstate[i, SS_P_LUB]
