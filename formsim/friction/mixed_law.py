@@ -88,9 +88,9 @@ def mixed_law(p_nom, eps_eq, v_slide, temperature, tool_id, dt_phys, params, lub
         k = tool_id[i]
         if k < 0 and eps_eq[i] == state[i, S_EPS]:
             continue   # out of contact now and before, strain unchanged: film and zeros stand
-        for c in range(n_out):
-            out[i, c] = 0.0
         if k < 0:
+            for c in range(n_out):
+                out[i, c] = 0.0
             state[i, S_EPS] = eps_eq[i]
             k = int(state[i, S_TOOL])
             _, level, ci, ce, _ = table_lookup(params, k, 0.0, eps_eq[i], int(state[i, S_CELL]),
@@ -120,6 +120,8 @@ def mixed_law(p_nom, eps_eq, v_slide, temperature, tool_id, dt_phys, params, lub
         h, alpha_lub = film_lookup(params, k, level)
         count_lookup(counters, pn - p_lub, flags)
         _, tau_sol, _, mu = decompose_kernel(pn, p_lub, mu_b, tau_lub, alpha_lub)
+        # every column of a point in contact is written here (OUTPUTS: mu, regime, alpha, h,
+        # tau_sol, p_lub, tau_lub)
         out[i, OUT_MU] = mu
         out[i, OUT_ALPHA] = 1.0 - alpha_lub
         out[i, OUT_P_LUB] = p_lub

@@ -157,7 +157,7 @@ def reynolds_1d_stage(coord, conn, p_nom, v_slide, tool_id, dt_phys, params, set
             if h[i] <= params[k, SP_HAPPLIED]:
                 key[i] = k
                 n_active += 1
-    n_zones, n_subs = zone_walk(key, h, zones, subs)
+    n_zones, n_subs = zone_walk(key, h, zones, subs) if n_active > 0 else (0, 0)
     g = work[W_G]
     tau1 = work[W_TAU1]
     if solve and n_active > 0:
