@@ -28,7 +28,9 @@ from formsim.config import ConfigError
 from formsim.config.tribosystem import TribosystemCard
 
 ROOT = Path(__file__).resolve().parents[1]
-TRIBO = ROOT / "models" / "tribosystems" / "dc06_n6130.toml"
+#: the card these tests were written for (the DC06 card before the issue-22 calibration, whose
+#: sheet is dc06_edt.toml; the calibration card starts from it too)
+TRIBO = ROOT / "models" / "tribosystems" / "dc06_n6130_uncalibrated.toml"
 #: small grids: one evaluation in a few tens of milliseconds
 SMALL = ["sheet.grid.nx=64", "sheet.grid.ny=64", "tool.grid.nx=64", "tool.grid.ny=64",
          "tribosystem.surfaces.ploughing_size_px=64"]
@@ -335,28 +337,34 @@ def test_no_film_above_h0_beats_the_bound(ratios):
     assert _reynolds_peak(x, h) <= STEP_C * 23e-9 * 50.0 * L / h0 ** 2 * 1.001
 
 
-def test_the_shipped_calibrated_card_gives_the_friction_its_header_reports():
-    """models/tribosystems/dc06_calibrated.toml (the DC06 thesis calibration with the real
-    budget, docs/calibration.md "Results") is a valid tribosystem card whose boundary friction at
-    the section 5.2.2 states is what its provenance header reports (4 digits), so the header's
-    residuals are those of the card as shipped."""
+@pytest.mark.parametrize("card", ["dc06_n6130.toml", "dc06_pls100t.toml"])
+def test_the_default_calibrated_cards_give_the_friction_their_header_reports(card):
+    """models/tribosystems/dc06_n6130.toml, the default DC06 card since issue 22, is the DC06
+    thesis calibration with the real budget (docs/calibration.md "Results"), and dc06_pls100t.toml
+    the same card with PLS100T (the calibration's [[output.variants]]): valid tribosystem cards
+    whose boundary friction at the section 5.2.2 states is what the provenance header reports (4
+    digits; the boundary friction does not depend on the lubricant), so the header's residuals
+    are those of the cards as shipped."""
     import re
 
     from formsim.friction import evaluate_strains, load_tribosystem
 
-    path = ROOT / "models" / "tribosystems" / "dc06_calibrated.toml"
+    path = ROOT / "models" / "tribosystems" / card
     header = path.read_text()
     tribo = load_tribosystem(path)
+    lubricant = card.removesuffix(".toml").split("_")[1]
+    assert f'card = "../lubricants/{lubricant}.toml"' in header
     states = {"A1 flat die": (10.5, 0.0), "A2 shoulder exit": (70.0, 0.06), "mid-shoulder": (23.0, 0.065)}
     for name, (p, e) in states.items():
         reported = float(re.search(rf"#   {name}: ([0-9.]+) / ", header).group(1))
         mu = evaluate_strains(tribo, p, [e])[0].mu
         assert mu == pytest.approx(reported, abs=6e-5), name
     assert re.search(r"Calibrated by formsim .*\n# calibration card inputs hash [0-9a-f]+", header)
-    # the provenance names the calibration card as run: its --set changes give back its hash
-    from formsim.config.core import inputs_hash
-
+    # the provenance names the calibration card as run (its inputs hash covers the scenario of
+    # the forming targets, whose default tribosystem is now this card, so the hash is that of
+    # the commit it names, not of the present tree); its --set changes are valid on the card
     line = next(ln for ln in header.splitlines() if "calibration card inputs hash" in ln)
     sets = line.split("; --set ", 1)[1].split()
     cal = load_calibration(THESIS / "dc06_thesis.toml", sets)
-    assert f"inputs hash {inputs_hash(cal.card, cal.path.parent)}," in line
+    assert Path(cal.card.tribosystem).name == "dc06_n6130_uncalibrated.toml"
+    assert "base tribosystem dc06_n6130.toml" in line and "commit 9390327" in line

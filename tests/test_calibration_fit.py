@@ -21,7 +21,8 @@ from formsim.calibration import Evaluator, calibrate, load_calibration
 from formsim.cli import main as cli_main
 
 ROOT = Path(__file__).resolve().parents[1]
-TRIBO = ROOT / "models" / "tribosystems" / "dc06_n6130.toml"
+#: the card the calibration tests were written for (the DC06 card before the issue-22 calibration)
+TRIBO = ROOT / "models" / "tribosystems" / "dc06_n6130_uncalibrated.toml"
 SMALL = ["sheet.grid.nx=96", "sheet.grid.ny=96", "tool.grid.nx=96", "tool.grid.ny=96",
          "tribosystem.surfaces.ploughing_size_px=96"]
 STATES = [(5.0, 0.0), (10.0, 0.0), (20.0, 0.0), (40.0, 0.0), (20.0, 0.05), (60.0, 0.05),

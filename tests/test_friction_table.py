@@ -194,8 +194,9 @@ def test_card_hash_follows_contents_not_paths(tmp_path, root):
     a = load_tribosystem(card)
     # the same card in another folder, pointing at the same files by absolute paths
     text = card.read_text()
-    for rel in ("../dc06.toml", "../surfaces/dc06_edt.toml", "../surfaces/tool_ground.toml",
+    for rel in ("../dc06.toml", "../surfaces/dc06_edt_calibrated.toml", "../surfaces/tool_ground_calibrated.toml",
                 "../lubricants/n6130.toml"):
+        assert f'"{rel}"' in text, rel
         text = text.replace(f'"{rel}"', f'"{(card.parent / rel).resolve()}"')
     (tmp_path / "copy.toml").write_text(text)
     assert load_tribosystem(tmp_path / "copy.toml").hash == a.hash

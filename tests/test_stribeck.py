@@ -1,8 +1,10 @@
 """Mixed-lubrication test case and Stribeck curves (Hol 2013 section 3.5.3, Fig. 3.13-3.15).
 
-Uses the boundary-lubrication model of the DC06 / EDT / ground-tool / N6130 tribosystem card
-(models/tribosystems/dc06_n6130.toml); the viscosity of Table 3.1 (60 mPa s) as in the thesis'
-test case.
+The solver's physics is checked on the card it was written for, the DC06 / EDT / ground-tool /
+N6130 card before the issue-22 calibration (models/tribosystems/dc06_n6130_uncalibrated.toml,
+whose thresholds and film numbers the docstrings quote); the default, calibrated card
+(dc06_n6130.toml) is checked against the thesis' curve at its ends. The viscosity of Table 3.1
+(60 mPa s) as in the thesis' test case.
 """
 import csv
 import json
@@ -21,7 +23,7 @@ SPEEDS = np.geomspace(1.0, 1500.0, 12)        # mm/s
 @pytest.fixture(scope="module")
 def card():
     from pathlib import Path
-    return Path(__file__).resolve().parents[1] / "models/tribosystems/dc06_n6130.toml"
+    return Path(__file__).resolve().parents[1] / "models/tribosystems/dc06_n6130_uncalibrated.toml"
 
 
 @pytest.fixture(scope="module")
@@ -197,3 +199,21 @@ def test_starvation(response, tribo):
     mid = solve_mixed(response, 600.0, ETA, h_applied_mm=applied_film_mm(tribo.lubricant, 1.85))
     assert mid.starved[0] and not mid.starved[-1]
     assert low.mu_mean > mid.mu_mean > flooded.mu_mean
+
+
+def test_default_card_reaches_the_thesis_stribeck_curve():
+    """Hol (2013) Figure 3.15 (section 3.5.3): the test case (10 mm, 5 -> 50 MPa, 60 mPa s) goes
+    from boundary friction of about 0.15 at low speed down to about 0.04; issue 22 asks the
+    default (calibrated) card for <= 0.05 at the highest speed, 1500 mm/s. 0.15 is read to two
+    digits from the figure: +-0.01 (twice the rounding)."""
+    from pathlib import Path
+
+    from formsim.friction import load_tribosystem
+    from formsim.friction.boundary import evaluate
+
+    card = Path(__file__).resolve().parents[1] / "models/tribosystems/dc06_n6130.toml"
+    resp = boundary_response(load_tribosystem(card), 50.0, evaluate, n=30)
+    slow, fast = (solve_mixed(resp, v, ETA) for v in (1.0, 1500.0))
+    assert slow.converged and fast.converged
+    assert slow.mu_mean == pytest.approx(0.15, abs=0.01)
+    assert fast.mu_mean <= 0.05

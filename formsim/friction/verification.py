@@ -24,13 +24,13 @@ FLANGE_PRESSURE_MPA = 25e3 / (2 * 48.0 * 25.0)
 #: friction on the flat die region, Hol (2013) section 5.2.2 (A1, "mu ~ 0.17", 0.6 g/m^2, 25 kN)
 THESIS_FLANGE_MU = 0.17
 
-#: tolerance on THESIS_FLANGE_MU: the rounding of the published two-digit value (0.005), three
+#: tolerance on THESIS_FLANGE_MU: the rounding of the published two-digit value (0.005) and three
 #: times the scatter sigma_u = 0.003 the thesis found between the friction curves of different
-#: surface scans (section 4.6.2), and the change of this friction with the sheet card's skewness
-#: and kurtosis, which the thesis does not publish (the shipped EDT surface is synthetic: Ssk
-#: -0.5, Sku 3.5 gave 0.161; the card's Ssk -1.5, Sku 5.5, chosen for the starvation bracket of
-#: section 5.2, give 0.146: 0.015)
-FLANGE_MU_TOL = 0.005 + 3 * 0.003 + 0.015
+#: surface scans (section 4.6.2). The shipped card's synthetic EDT surface is calibrated to the
+#: thesis' friction (issue 22, docs/calibration.md: A1 is one of its targets), so the shape of
+#: its height distribution, which the thesis does not publish, no longer needs a term of its own
+#: (the card before the calibration, Ssk -1.5, Sku 5.5, gave 0.146 and needed 0.015 more)
+FLANGE_MU_TOL = 0.005 + 3 * 0.003
 
 #: sliding over loading real contact area measured by the thesis: "a factor of 3 over the complete
 #: range of nominal contact pressures" (section 4.4.4); one significant figure: +-0.5
