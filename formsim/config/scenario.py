@@ -1,11 +1,12 @@
 """Scenario card (kind = "scenario"): one forming run of a named problem.
 
 ``problem`` names what is built (:data:`PROBLEMS`: the top-hat strip of Hol 2013 section 5.2,
-the NUMISHEET'93 B3 strip); ``[geometry]`` holds that problem's tool dimensions (its own schema,
+the NUMISHEET'93 B3 strip, the top-hat in 3D shells); ``[geometry]`` holds that problem's tool dimensions (its own schema,
 :data:`PROBLEMS` ``geometry``); ``[tools.<name>]`` are the problem's named rigid tools with their
 control (fixed, displacement, force: which ones a problem allows is in :data:`PROBLEMS`) and
 their own friction settings (``mu``, ``tribosystem``; unset = the ``[friction]`` defaults).
-The builders are :mod:`formsim.problems`.
+The builders are :mod:`formsim.problems`. A problem on the shell solver (``top-hat 3D``) takes
+its 3D model from ``[shell]`` (:class:`ShellCard`); the other problems refuse that table.
 
 Units: mm, s, N (forces in the card in kN where the name says so), MPa, t, C. The strip
 problems model a half strip (symmetry plane at its centre); forces in the card are for the whole
@@ -112,6 +113,7 @@ class ProblemSchema:
     geometry: type
     tools: dict
     doc: str = ""
+    solver: str = "strip"   # strip | shell: which solver runs it (shell problems read [shell])
 
 
 #: the problems a scenario card can name (builders: formsim.problems.PROBLEMS)
@@ -124,7 +126,37 @@ PROBLEMS = {
         B3Geometry, {"punch": ("displacement",), "die": ("fixed",),
                      "blankholder": ("force", "fixed")},
         "NUMISHEET'93 benchmark B3, 2D draw bending of a U-channel, plane strain, half model"),
+    "top-hat 3D": ProblemSchema(
+        TophatGeometry, {"punch": ("displacement",), "die": ("fixed",),
+                         "blankholder": ("force", "fixed")},
+        "the top-hat strip in 3D shells, Hol (2013) section 5.2.1: the quarter model with two "
+        "symmetry planes and a free edge ([shell] model = \"quarter\"), or the plane-strain "
+        "limit", solver="shell"),
 }
+
+#: the 3D models of a shell problem's [shell] table
+SHELL_MODELS = ("quarter", "plane_strain")
+
+
+@dataclass(frozen=True)
+class ShellCard:
+    """``[shell]``: the 3D model of a problem on the shell solver (``top-hat 3D``;
+    :mod:`formsim.problems.tophat_3d`). Along the strip the mesh and the contact points are
+    the ``[sheet] element_length_mm`` and ``[numerics] contact_points`` of the strip."""
+
+    model: str = param("quarter", choices=SHELL_MODELS,
+                       doc="quarter: half length and half width, symmetry planes x = 0 and y = 0, "
+                           "free edge (the thesis' model, Hol 2013 section 5.2.1); plane_strain: "
+                           "the half strip over its full width with the width displacement held "
+                           "at both edges (the strip solver's limit)")
+    width_elements: int = param(0, lo=0, hi=2000,
+                                doc="plane_strain: elements across the width (0 = as many as give "
+                                    "elements of about element_length_mm)")
+    element_width_mm: float = param(0.0, unit="mm", lo=0.0, hi=20.0,
+                                    doc="quarter: element size across the half width (0 = "
+                                        "[sheet] element_length_mm)")
+    contact_points_v: int = param(2, lo=1, hi=16,
+                                  doc="contact points per element and face across the width")
 
 
 @dataclass(frozen=True)
@@ -266,6 +298,8 @@ class ScenarioCard:
     output: OutputCard = param(default_factory=OutputCard)
     lubricant: LubricantRef | None = param(None, doc="lubricant card and amount (table/mixed models)")
     springback: SpringbackCard = param(default_factory=SpringbackCard)
+    shell: ShellCard | None = param(None, doc="the 3D model of a shell problem (top-hat 3D); "
+                                              "default: ShellCard's")
 
     @property
     def clearance_mm(self) -> float:
@@ -286,6 +320,17 @@ class ScenarioCard:
 
     def check(self):
         schema = PROBLEMS[self.problem]
+        if self.shell is not None and schema.solver != "shell":
+            shells = ", ".join(repr(k) for k, v in PROBLEMS.items() if v.solver == "shell")
+            yield "problem", (f"{self.problem!r} runs on the strip solver and takes no [shell] "
+                              f"table (only {shells} do); remove [shell] or name a shell problem")
+            return
+        if schema.solver == "shell" and self.friction.model == "mixed":
+            yield "friction.model", (
+                f"\"mixed\" is not available for {self.problem!r}: its lubrication stage (Reynolds "
+                "on the strip's 1D contact chains) does not yet run on a shell mesh's contact "
+                "patches; use \"coulomb\" or \"table\"")
+            return
         for name, tc in self.tools.items():
             if name not in schema.tools:
                 yield f"tools.{name}", (f"the problem {self.problem!r} has no tool {name!r}; its "

@@ -112,11 +112,12 @@ def draw_figures(run_dir: str | Path, out_dir: str | Path | None = None) -> list
         files.append(plots.plot_energies(hist, out / "energies.png", bounds=summary.get("bounds"),
                                          title=f"energies: {title}"))
     frame = stroke_frame(run_dir, summary)
-    if frame is not None:
+    fields = frame_fields(frame) if frame is not None else {}
+    if "s_mm" in fields:   # a sheet with an arc length along it (the strip's band)
         stroke = summary.get("stroke_mm")
         at = f"at {stroke:.1f} mm stroke: " if isinstance(stroke, (int, float)) else ""
         thickness0 = ((summary.get("scenario") or {}).get("sheet") or {}).get("thickness_mm")
-        files.append(plots.plot_strip_fields(frame_fields(frame), out / "strip_fields.png",
+        files.append(plots.plot_strip_fields(fields, out / "strip_fields.png",
                                              thickness0_mm=thickness0, title=at + title,
                                              zone_names=summary.get("zone_names")))
     sb = summary.get("springback")

@@ -8,13 +8,17 @@ studies use). :func:`build` picks the builder of a card.
 - ``top-hat strip``: Hol (2013) section 5.2 on the plane-strain strip solver
   (:mod:`~formsim.problems.tophat_strip`);
 - ``B3 strip``: the NUMISHEET'93 B3 draw bending, the same tool layout and measures with the
-  benchmark's dimensions.
+  benchmark's dimensions;
+- ``top-hat 3D``: the top-hat of Hol (2013) section 5.2.1 on the shell solver, the quarter
+  model with a free edge or the plane-strain limit (``[shell]``,
+  :mod:`~formsim.problems.tophat_3d`).
 """
 from __future__ import annotations
 
 from pathlib import Path
 from typing import Callable
 
+from formsim.problems import tophat_3d
 from formsim.problems.base import FormingRun
 from formsim.problems.tophat_strip import build_tophat
 
@@ -22,6 +26,7 @@ from formsim.problems.tophat_strip import build_tophat
 PROBLEMS: dict[str, Callable[..., FormingRun]] = {
     "top-hat strip": build_tophat,
     "B3 strip": build_tophat,
+    "top-hat 3D": tophat_3d.build,
 }
 
 

@@ -18,89 +18,171 @@ sheet's top face) moves down at speed_scale x the physical speed after ``closing
 steps of blankholder closing, with the smooth velocity ramp over ``ramp_mm``; the
 blankholder is a rigid body of ``blankholder_mass_factor`` x the modelled sheet mass under the
 modelled share of the card's force, with a dashpot of ``blankholder_damping`` x critical on
-its contact springs. The new keys (not in ScenarioCard yet) are those of :class:`Shell3DCard`.
-Friction: the card's law per point (coulomb or table, :mod:`formsim.friction.law`, per-tool
-settings of ``[tools.<name>]``); a ``mixed`` card is refused until the lubrication stage runs
-on shell patches.
+its contact springs. The 3D model is the card's ``[shell]`` table
+(:class:`formsim.config.scenario.ShellCard`). Friction: the card's law per point (coulomb or
+table, :mod:`formsim.friction.law`, per-tool settings of ``[tools.<name>]``); a ``mixed`` card
+is refused (by the card check, and here for cards built in code) until the lubrication stage
+runs on shell patches.
 
-Not a registered problem yet: :class:`Tophat3DRun` is not a
-:class:`formsim.problems.base.FormingRun` (no VTK frames of the shell mesh, no measures for
-the runner's summary), so ``formsim run`` cannot run it; :func:`advance` and :func:`summary`
-are its run loop (tests, tools/bench_shell.py).
+The registered problem ``top-hat 3D`` (:func:`build`; ``formsim run scenarios/tophat3d.toml``):
+:class:`Tophat3DRun` is its :class:`formsim.problems.base.FormingRun`, with the strip's
+history columns, measures and range check (the flange end pulled out of the clamp) and three
+VTK series (:mod:`formsim.post.shell`: the shell mesh, every contact point, the tools).
+:func:`advance` and :func:`summary` are a bare run loop without files (tests,
+tools/bench_shell.py, tools/shell_plane_strain.py).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from formsim.config import ConfigError
-from formsim.config.scenario import ScenarioCard
+from formsim.config.scenario import SHELL_MODELS, ScenarioCard, ShellCard
 from formsim.friction.law import friction_setup
 from formsim.material import load_material
-from formsim.problems.base import steady_measures
+from formsim.output.vtk import Frame
+from formsim.post import shell as shell_post
+from formsim.post.summary import energy_columns
+from formsim.problems.base import FormingRun, steady_measures
+from formsim.problems.tophat_strip import HISTORY_COLUMNS as STRIP_HISTORY_COLUMNS
 from formsim.problems.tophat_strip import TOOL_NAMES, ToolLayout, layout_of, tophat_profiles
-from formsim.solver.explicit.slots import (EN_CONTACT, EN_DAMPING, EN_EXTERNAL, EN_FRICTION,
-                                           EN_INTERNAL, EN_KINETIC, STATUS_NONFINITE,
-                                           STATUS_STROKE_DONE, TS_U)
+from formsim.solver.explicit.slots import STATUS_NONFINITE, STATUS_STROKE_DONE
 from formsim.solver.shell import mesh as shell_mesh
 from formsim.solver.shell.driver import ShellNumerics, ShellProblem, ShellSimulation
 from formsim.solver.shell.tools import Tool3D
 
 PUNCH, DIE, BLANKHOLDER = 0, 1, 2
 MODELS = {"plane_strain": 0.5, "quarter": 0.25}   # model -> share of the whole strip it carries
+assert set(MODELS) == set(SHELL_MODELS)
+#: the strip's history columns and the draw-in at the free edge (quarter) / far edge
+HISTORY_COLUMNS = STRIP_HISTORY_COLUMNS + ("draw_in_edge_mm",)
 
 
-@dataclass(frozen=True)
-class Shell3DCard:
-    """3D keys of a top-hat card (a future ``[shell]`` table): ``model`` plane_strain |
-    quarter; ``width_elements`` elements across the modelled width (plane_strain; 0 = as many
-    as give elements of about element_length_mm); ``element_width_mm`` element size across
-    (quarter; 0 = the card's element_length_mm); ``contact_points_v`` contact points per
-    element across the width (along the strip: the card's ``[numerics] contact_points``)."""
+class Tophat3DRun(FormingRun):
+    """A built 3D top-hat: the ShellSimulation, its tools and its measures (the run protocol,
+    :class:`formsim.problems.base.FormingRun`).
 
-    model: str = "plane_strain"
-    width_elements: int = 1
-    element_width_mm: float = 0.0
-    contact_points_v: int = 1
+    shell: the 3D model (:class:`formsim.config.scenario.ShellCard`); share: fraction of the
+    whole strip the model carries (forces and energies are divided by it for the whole strip);
+    width_mm: modelled width; punch_speed_sim_mm_s, t_punch_start_s, t_ramp_s as the strip's;
+    expected_steps: estimate for the full stroke; end_nodes: the nodes of the flange end
+    (x = length / 2) from y = 0 to the modelled width; history: rows of :func:`advance`.
+    """
 
-    def check(self, card_path) -> None:
-        if self.model not in MODELS:
-            raise ConfigError(card_path, "shell", "model",
-                              f"{self.model!r} is not one of {', '.join(MODELS)}")
-        if self.width_elements < 0 or self.contact_points_v < 1 or self.element_width_mm < 0:
-            raise ConfigError(card_path, "shell", "width_elements",
-                              "width_elements >= 0, element_width_mm >= 0 and "
-                              "contact_points_v >= 1 are required")
+    history_columns = HISTORY_COLUMNS
+
+    def __init__(self, card: ScenarioCard, shell: ShellCard, sim: ShellSimulation,
+                 geometry: ToolLayout, share: float, width_mm: float, punch_speed_sim_mm_s: float,
+                 t_punch_start_s: float, t_ramp_s: float, expected_steps: int,
+                 end_nodes: np.ndarray):
+        self.card, self.shell, self.sim, self.geometry = card, shell, sim, geometry
+        self.share, self.width_mm = share, width_mm
+        self.punch_speed_sim_mm_s = self.stroke_speed_sim_mm_s = punch_speed_sim_mm_s
+        self.t_punch_start_s, self.t_ramp_s = t_punch_start_s, t_ramp_s
+        self.expected_steps = expected_steps
+        self.end_nodes = end_nodes
+        self.x_end0 = float(sim.problem.mesh.x[end_nodes[0], 0])
+        self.history: dict = {}
+
+    def punch_displacement_mm(self) -> float:
+        """Punch travel from its start on the sheet [mm]."""
+        return -(self.sim.tool_position(PUNCH)[2] - self.card.sheet.thickness_mm)
+
+    def draw_in_mm(self) -> tuple[float, float]:
+        """Draw-in of the flange end [mm] (x_end(0) - x_end(t)) at y = 0 (the quarter's
+        symmetry plane, the strip's centre line) and at the modelled width's far edge (the
+        quarter's free edge)."""
+        x = self.sim.state.x[self.end_nodes, 0]
+        return self.x_end0 - float(x[0]), self.x_end0 - float(x[-1])
+
+    def history_row(self) -> dict:
+        """One row at the end of the chunk just run: forces are the chunk means, energies the
+        values now, all for the whole strip (the model's divided by its share)."""
+        sim = self.sim
+        whole = 1.0 / self.share
+        forces = sim.mean_tool_force_z() * whole
+        t = self.card.sheet.thickness_mm
+        centre, edge = self.draw_in_mm()
+        return {"time_s": sim.time_phys_s, "time_sim_s": sim.time_s, "step": sim.steps,
+                "punch_displacement_mm": self.punch_displacement_mm(),
+                "punch_force_N": float(forces[PUNCH]),
+                "blankholder_force_N": float(forces[BLANKHOLDER]),
+                "blankholder_displacement_mm": -(sim.tool_position(BLANKHOLDER)[2] - t),
+                **energy_columns(sim, whole), "draw_in_mm": centre, "draw_in_edge_mm": edge}
+
+    def progress(self, row: dict) -> tuple[float, float]:
+        return row["punch_displacement_mm"], row["punch_force_N"]
+
+    def frames(self) -> dict[str, Frame]:
+        """``sheet`` (the shell mesh), ``contact`` (every contact point) and ``tools``
+        (:mod:`formsim.post.shell`)."""
+        return {"sheet": shell_post.sheet_frame(self.sim, self.card.sheet.thickness_mm),
+                "contact": shell_post.contact_frame(self.sim),
+                "tools": shell_post.tools_frame(self.sim, self.width_mm)}
+
+    def measures(self, history: dict[str, np.ndarray]) -> dict:
+        """The strip's measures (steady punch force, its largest, draw-in at the centre line,
+        minimum thickness and largest thinning) with the draw-in at the far edge, the model
+        and the mesh."""
+        disp, force = history["punch_displacement_mm"], history["punch_force_N"]
+        thickness = shell_post.nodal_thickness(self.sim)
+        t0 = self.card.sheet.thickness_mm
+        centre, edge = self.draw_in_mm()
+        return {"stroke_mm": float(disp[-1]) if len(disp) else 0.0,
+                **steady_measures(disp, force, self.card.process.stroke_mm, "punch"),
+                "max_punch_force_N": float(force.max()) if len(force) else 0.0,
+                "draw_in_mm": centre, "draw_in_edge_mm": edge,
+                "min_thickness_mm": float(thickness.min()),
+                "max_thinning": float(1.0 - thickness.min() / t0),
+                "shell_model": self.shell.model, "modelled_share": self.share,
+                "elements": int(self.sim.state.el.shape[0]),
+                "contact_points_per_face": int(self.sim.state.p_nom.shape[1]),
+                "punch_speed_sim_mm_s": self.punch_speed_sim_mm_s}
+
+    def clamp_end_x_mm(self) -> float:
+        """x [mm] of the inner end of the clamp (:meth:`formsim.problems.tophat_strip.
+        TophatStripRun.clamp_end_x_mm`)."""
+        g = self.geometry
+        return g.die_opening_x + max(g.die_radius, g.edge_radius)
+
+    def check(self, row: dict) -> str | None:
+        """As the strip's (:meth:`formsim.problems.tophat_strip.TophatStripRun.check`): the
+        flange end has left the clamp (any node of the flange end inside the inner end of the
+        die and blankholder flats), or the punch carried no force over a history row after its
+        ramp."""
+        travel = row["punch_displacement_mm"]
+        x = self.sim.state.x[self.end_nodes, 0]
+        x_end, x_clamp = float(x.min()), self.clamp_end_x_mm()
+        if x_end < x_clamp:
+            return (f"the flange end left the blankholder at {travel:.1f} mm of punch travel: the "
+                    f"strip's end (x = {x_end:.2f} mm, draw-in {self.x_end0 - x_end:.1f} mm) "
+                    f"passed the inner end of the die and blankholder flats (x = {x_clamp:.2f} "
+                    "mm), so the blankholder no longer holds a flange (shorten "
+                    "process.stroke_mm or lengthen sheet.length_mm)")
+        if travel > self.card.process.ramp_mm and row["punch_force_N"] == 0.0:
+            return (f"the sheet left the punch at {travel:.1f} mm of punch travel: no contact with "
+                    "the punch over the last history row (the punch no longer forms the sheet)")
+        return None
+
+    def contact_flow_stress_MPa(self) -> np.ndarray:
+        """The sheet's flow stress [MPa] at each contact point of both faces, (2, n_pts), at the
+        face's plastic strain there and the quasi-static rate 1e-3 1/s (as the strip's)."""
+        return self.sim.problem.material.hardening.flow_stress(self.sim.state.eps_face, 1e-3)
 
 
-@dataclass
-class Tophat3DRun:
-    """A built 3D top-hat: the ShellSimulation and what the run loop needs.
-
-    share: fraction of the whole strip the model carries (forces and energies are divided by
-    it for the whole strip); punch_speed_sim_mm_s, t_punch_start_s, t_ramp_s as the strip's;
-    expected_steps: estimate for the full stroke."""
-
-    card: ScenarioCard
-    shell: Shell3DCard
-    sim: ShellSimulation
-    geometry: ToolLayout
-    share: float
-    punch_speed_sim_mm_s: float
-    t_punch_start_s: float
-    t_ramp_s: float
-    expected_steps: int
-    history: dict = field(default_factory=dict)
+def build(card: ScenarioCard, card_path: str | Path = "<scenario>") -> Tophat3DRun:
+    """The registered builder (:data:`formsim.problems.PROBLEMS` ``top-hat 3D``): the card's
+    ``[shell]`` model (default :class:`~formsim.config.scenario.ShellCard`)."""
+    return build_tophat_3d(card, card.shell or ShellCard(), card_path)
 
 
-def build_tophat_3d(card: ScenarioCard, shell: Shell3DCard = Shell3DCard(),
+def build_tophat_3d(card: ScenarioCard, shell: ShellCard | None = None,
                     card_path: str | Path = "<scenario>") -> Tophat3DRun:
-    """The ShellSimulation of the top-hat of ``card`` (validated ScenarioCard) in the 3D model
-    ``shell``."""
-    shell.check(card_path)
+    """The 3D top-hat of ``card`` (a validated ScenarioCard of any top-hat problem) in the 3D
+    model ``shell`` (default: the card's ``[shell]``, else :class:`ShellCard`'s defaults)."""
+    shell = shell or card.shell or ShellCard()
     if card.friction.model == "mixed":
         raise ConfigError(card_path, "friction", "model",
                           "\"mixed\" is not available in 3D yet (the lubrication stage runs on the "
@@ -171,34 +253,10 @@ def build_tophat_3d(card: ScenarioCard, shell: Shell3DCard = Shell3DCard(),
     ]
     sim = ShellSimulation(problem(tools))
     t_end = t_close + t_ramp + (pr.stroke_mm - pr.ramp_mm) / v_sim
-    return Tophat3DRun(card=card, shell=shell, sim=sim, geometry=geometry, share=share,
-                       punch_speed_sim_mm_s=v_sim, t_punch_start_s=t_close, t_ramp_s=t_ramp,
-                       expected_steps=int(math.ceil(t_end / sim.dt)))
-
-
-HISTORY_COLUMNS = ("time_s", "step", "punch_displacement_mm", "punch_force_N",
-                   "blankholder_force_N", "kinetic_energy_Nmm", "internal_energy_Nmm",
-                   "contact_energy_Nmm", "friction_energy_Nmm", "damping_energy_Nmm",
-                   "external_work_Nmm", "energy_error", "kinetic_to_internal",
-                   "max_penetration_to_thickness")
-
-
-def history_row(run: Tophat3DRun) -> dict:
-    """One row at the end of the chunk just run, forces (chunk means) and energies for the
-    whole strip (the model's divided by its share), as the strip's history."""
-    sim = run.sim
-    e = sim.state.energy
-    whole = 1.0 / run.share
-    forces = sim.mean_tool_force_z() * whole
-    t = run.card.sheet.thickness_mm
-    return {"time_s": sim.time_phys_s, "step": sim.steps,
-            "punch_displacement_mm": -(sim.state.tool[PUNCH, TS_U + 2] - t),
-            "punch_force_N": float(forces[PUNCH]), "blankholder_force_N": float(forces[BLANKHOLDER]),
-            "kinetic_energy_Nmm": whole * e[EN_KINETIC], "internal_energy_Nmm": whole * e[EN_INTERNAL],
-            "contact_energy_Nmm": whole * e[EN_CONTACT], "friction_energy_Nmm": whole * e[EN_FRICTION],
-            "damping_energy_Nmm": whole * e[EN_DAMPING], "external_work_Nmm": whole * e[EN_EXTERNAL],
-            "energy_error": sim.energy_error(), "kinetic_to_internal": sim.kinetic_to_internal(),
-            "max_penetration_to_thickness": sim.max_penetration()}
+    end = np.flatnonzero(x > half_length - tol)
+    end = end[np.argsort(y[end])]
+    return Tophat3DRun(card, shell, sim, geometry, share, width, v_sim, t_close, t_ramp,
+                       int(math.ceil(t_end / sim.dt)), end)
 
 
 def advance(run: Tophat3DRun, max_steps: int | None = None, history_mm: float | None = None,
@@ -210,7 +268,7 @@ def advance(run: Tophat3DRun, max_steps: int | None = None, history_mm: float | 
     sim, card = run.sim, run.card
     mm = history_mm or card.output.history_mm or card.sheet.element_length_mm
     chunk = max(1, int(round(mm / (run.punch_speed_sim_mm_s * sim.dt))))
-    for name in HISTORY_COLUMNS:
+    for name in run.history_columns:
         run.history.setdefault(name, [])
     while True:
         sim.update_time_step()
@@ -221,7 +279,7 @@ def advance(run: Tophat3DRun, max_steps: int | None = None, history_mm: float | 
         status = sim.run(steps)
         if status == STATUS_NONFINITE or not sim.state.is_finite():
             return "nonfinite"
-        for k, v in history_row(run).items():
+        for k, v in run.history_row().items():
             run.history[k].append(v)
         if status == STATUS_STROKE_DONE:
             return "complete"

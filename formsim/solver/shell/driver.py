@@ -393,6 +393,26 @@ class ShellSimulation(ExplicitViews):
         return int(_run_chunk(self.model.packed(), self.state.packed(), self._scratch.packed(),
                               self.problem.friction.kernel, int(n_steps)))
 
+    def contact_view(self):
+        """The contact points now (:class:`formsim.solver.strip.driver.ContactView`, the same
+        for every solver): per face (top, bottom) and point m = e n_cp + k, the slip speed is
+        the magnitude of the physical sliding velocity in the tool's tangent plane; ``lub`` is
+        zeros (dry laws only in 3D)."""
+        from formsim.solver.strip.driver import ContactView
+        from formsim.solver.tools import SEG_ZONE
+
+        s = self.state
+        zone = np.where(s.seg_id >= 0, self.model.seg[np.maximum(s.seg_id, 0), SEG_ZONE], -1)
+        slip = np.sqrt(s.v_law[:, :, 0] ** 2 + s.v_law[:, :, 1] ** 2)
+        return ContactView(self.faces, s.tool_id.copy(), zone.astype(np.int64), list(self.zones),
+                           s.p_nom.copy(), slip, s.fout.copy(),
+                           np.zeros(s.p_nom.shape + (N_LUB,)), self.problem.friction)
+
+    @property
+    def spec(self) -> ShellProblem:
+        """The problem (the strip's ``Simulation.spec``: its friction, material and tools)."""
+        return self.problem
+
     def counters(self) -> dict[str, int]:
         """The friction law's counters by name."""
         return {k: int(v) for k, v in zip(self.problem.friction.counters, self.state.counters)}
