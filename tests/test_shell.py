@@ -151,7 +151,7 @@ def test_plane_strain_limit_reproduces_the_strip_top_hat_force():
     from pathlib import Path
 
     from formsim.config import load_card
-    from formsim.config.scenario import ScenarioCard
+    from formsim.config.scenario import ScenarioCard, ShellCard
     from formsim.problems import tophat_3d
     from formsim.problems.base import steady_measures
     from formsim.problems.tophat_strip import build_tophat
@@ -173,7 +173,8 @@ def test_plane_strain_limit_reproduces_the_strip_top_hat_force():
             break
     strip = steady_measures(np.array(disp), np.array(force), card.process.stroke_mm)[
         "steady_punch_force_N"]
-    shell = tophat_3d.build_tophat_3d(card, tophat_3d.Shell3DCard(model="plane_strain"), path)
+    shell = tophat_3d.build_tophat_3d(card, ShellCard(model="plane_strain", width_elements=1,
+                                                     contact_points_v=1), path)
     assert tophat_3d.advance(shell) == "complete"
     s = tophat_3d.summary(shell)
     assert s["steady_punch_force_N"] == pytest.approx(strip, rel=0.01)

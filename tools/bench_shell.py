@@ -34,10 +34,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from formsim.config import load_card  # noqa: E402
-from formsim.config.scenario import ScenarioCard  # noqa: E402
+from formsim.config.scenario import ScenarioCard, ShellCard  # noqa: E402
 from formsim.problems import tophat_3d  # noqa: E402
 from formsim.problems.tophat_strip import build_tophat  # noqa: E402
 from formsim.solver.shell.element import N_GP  # noqa: E402
+
+#: the plane-strain limit of the verification: one element across the 25 mm width, 4 x 1
+#: contact points per element and face (the strip's 4)
+PLANE_STRAIN = ShellCard(model="plane_strain", width_elements=1, contact_points_v=1)
 
 TOPHAT = ROOT / "scenarios" / "tophat.toml"
 
@@ -60,7 +64,7 @@ def strip_ns_per_point(card, at: float, steps: int) -> float:
 
 
 def shell_ns_per_point(card, at: float, steps: int) -> float:
-    run = tophat_3d.build_tophat_3d(card, tophat_3d.Shell3DCard(), TOPHAT)
+    run = tophat_3d.build_tophat_3d(card, PLANE_STRAIN, TOPHAT)
     sim = run.sim
     sim.run(int(at * run.expected_steps))
     sim.run(10)
@@ -72,8 +76,8 @@ def shell_ns_per_point(card, at: float, steps: int) -> float:
 
 def thread_speed_up(card, travel_mm: float, steps: int) -> tuple[float, float, float, int]:
     """(wall 1 thread, wall 2 threads, speed-up, elements) on the quarter top-hat."""
-    run = tophat_3d.build_tophat_3d(card, tophat_3d.Shell3DCard(model="quarter",
-                                                                 contact_points_v=2), TOPHAT)
+    run = tophat_3d.build_tophat_3d(card, ShellCard(model="quarter", contact_points_v=2),
+                                   TOPHAT)
     tophat_3d.advance(run, stop_at_mm=travel_mm)
     sim = run.sim
     numba.set_num_threads(1)

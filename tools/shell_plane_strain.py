@@ -25,10 +25,14 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from formsim.config import load_card  # noqa: E402
-from formsim.config.scenario import ScenarioCard  # noqa: E402
+from formsim.config.scenario import ScenarioCard, ShellCard  # noqa: E402
 from formsim.problems import tophat_3d  # noqa: E402
 from formsim.problems.base import steady_measures  # noqa: E402
 from formsim.problems.tophat_strip import build_tophat  # noqa: E402
+
+#: the plane-strain limit of the verification: one element across the 25 mm width, 4 x 1
+#: contact points per element and face (the strip's 4)
+PLANE_STRAIN = ShellCard(model="plane_strain", width_elements=1, contact_points_v=1)
 
 
 def strip_force(card, card_path) -> tuple[float, float]:
@@ -66,7 +70,7 @@ def main() -> int:
     f_strip, w_strip = strip_force(card, args.card)
     print(f"strip: steady force {f_strip:.1f} N ({w_strip:.0f} s wall)", flush=True)
     t0 = time.perf_counter()
-    run = tophat_3d.build_tophat_3d(card, tophat_3d.Shell3DCard(), args.card)
+    run = tophat_3d.build_tophat_3d(card, PLANE_STRAIN, args.card)
     status = tophat_3d.advance(run)
     s = tophat_3d.summary(run)
     wall = time.perf_counter() - t0

@@ -8,8 +8,9 @@ here knows the solver: the fields along the strip come from the cell data of the
 frame at the end of the stroke (one cell per contact point, :mod:`formsim.post.fields`).
 
 Files drawn (:data:`FIGURES`): ``force_displacement.png``, ``draw_in.png`` and
-``energies.png`` from the history, ``strip_fields.png`` from the frame (with the tool zones
-each face touches when the frame has ``zone_top/bottom`` and the summary ``zone_names``),
+``energies.png`` from the history, ``strip_fields.png`` from the frame of a sheet with an arc
+length ``s_mm`` (the strip's band; not a shell mesh) (with the tool zones each face touches
+when the frame has ``zone_top/bottom`` and the summary ``zone_names``),
 ``springback.png`` from ``springback.csv`` and the summary's ``springback``. The reports list
 the run's files that exist (:data:`RUN_FILES`, in that order).
 """
@@ -26,10 +27,10 @@ from formsim.output.history import read_history
 from formsim.output.summary import read_summary
 
 #: every file a run (and ``formsim run --compare``) may write into its folder, in the order the
-#: report lists them; the numbered ``sheet_NNNN.vtu`` / ``tools_NNNN.vtu`` frames belong to the
-#: two ``.pvd`` files
+#: report lists them; the numbered ``sheet_NNNN.vtu`` / ``tools_NNNN.vtu`` (and, of a shell
+#: problem, ``contact_NNNN.vtu``) frames belong to the ``.pvd`` files
 RUN_FILES = ("report.txt", "report.html", "summary.json", "history.csv", "strip.csv", "sheet.pvd",
-             "tools.pvd", "force_displacement.png", "draw_in.png", "energies.png", "strip_fields.png",
+             "contact.pvd", "tools.pvd", "force_displacement.png", "draw_in.png", "energies.png", "strip_fields.png",
              "springback.csv", "springback.png", "comparison.png", "comparison.csv", "checkpoint.npz")
 #: the figures :func:`draw_figures` draws, with the caption of the HTML report
 FIGURES = {
