@@ -175,3 +175,17 @@ def test_the_run_is_a_forming_run():
     from formsim.problems.tophat_3d import Tophat3DRun
 
     assert issubclass(Tophat3DRun, FormingRun)
+
+
+def test_force_removes_the_shell_series_of_a_previous_run(short_run, tmp_path):
+    """``formsim run --force`` removes every file of the previous run, the contact frames too."""
+    import shutil
+
+    from formsim.cli.run import remove_previous_run
+
+    folder = tmp_path / "again"
+    shutil.copytree(short_run[0], folder)
+    (folder / "notes.txt").write_text("mine")
+    assert any(folder.glob("contact_*.vtu"))
+    remove_previous_run(folder)
+    assert sorted(p.name for p in folder.iterdir()) == ["notes.txt"]

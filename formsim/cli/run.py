@@ -41,7 +41,7 @@ from formsim.config.scenario import FRICTION_MODELS
 EXIT_FOLDER_HOLDS_RUN = 73
 #: files whose presence makes a folder hold a run
 RUN_MARKERS = ("summary.json", "history.csv", "checkpoint.npz", "sheet.pvd")
-_FRAME = re.compile(r"(sheet|tools)_\d{4,}\.vtu")
+_FRAME = re.compile(r"(sheet|tools|contact)_\d{4,}\.vtu")
 
 
 def add_parser(sub) -> None:
