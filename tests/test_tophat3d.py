@@ -7,8 +7,8 @@ scenarios/tophat3d.toml`` runs the quarter model through the one run protocol.
 - a short run through the runner (coarse mesh, 6 mm stroke; about 40 s on the loaded 2-core
   machine) writes the strip run's files plus the shell series, and its punch force (whole
   strip, the quarter's x 4) agrees with the strip solver's on the same element length within
-  3 % (the issue's tolerance for the quarter at 1.25 mm; measured -0.5 % here: 2964.7 N against
-  2980.5 N over the last history row);
+  3 % (the issue's tolerance for the quarter at 1.25 mm; measured -1.8 % here: 2928.1 N against
+  2980.5 N over the last history row, from 3.8 to 6.0 mm of travel);
 - the frames carry the named fields with units, consistent with the summary.
 """
 from __future__ import annotations
