@@ -126,7 +126,7 @@ def test_inputs_hash_follows_referenced_card_contents_not_paths(tmp_path):
     a, b = project_copy(tmp_path, "a"), project_copy(tmp_path, "b")
     assert h(a) == h(b)
     assert h(a, ["process.blankholder_force_kN=25"]) != h(a)
-    surface = b / "models" / "surfaces" / "dc06_edt.toml"
+    surface = b / "models" / "surfaces" / "dc06_edt_calibrated.toml"   # the default card's sheet
     text = surface.read_text()
     surface.write_text(text + "\n# a comment changes nothing\n")
     assert h(b) == h(a)

@@ -287,7 +287,7 @@ CARD_CASES = [
     ("tribosystem", "bad-override-value", [put("material.overrides", ["sheet.thickness_mm=-1"])],
      ["dc06.toml", "thickness_mm", "out of range"]),
     ("tribosystem", "bad-surface-override", [put("surfaces.tool_overrides", ["grid.nxx=3"])],
-     ["tool_ground.toml", "nxx", "unknown key"]),
+     ["tool_ground_calibrated.toml", "nxx", "unknown key"]),
     # scenario
     ("scenario", "typo", [put("process.blankholder_force_KN", 10.0)],
      ["[process]", "blankholder_force_KN", "unknown key"]),
