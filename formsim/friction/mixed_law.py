@@ -88,28 +88,18 @@ def mixed_law(p_nom, eps_eq, v_slide, temperature, tool_id, dt_phys, params, lub
         k = tool_id[i]
         if k < 0 and eps_eq[i] == state[i, S_EPS]:
             continue   # out of contact now and before, strain unchanged: film and zeros stand
-        if k < 0:
-            for c in range(n_out):
-                out[i, c] = 0.0
+        contact = k >= 0
+        pn = p_lub = tau_lub = 0.0
+        if contact:
+            state[i, S_TOOL] = k
+            state[i, S_EPS] = -1.0   # in contact: the film out of contact is evaluated again after
+            pn = p_nom[i]
+            p_lub = lub[i, L_P_LUB]
+            tau_lub = lub[i, L_TAU_LUB]
+        else:
             state[i, S_EPS] = eps_eq[i]
-            k = int(state[i, S_TOOL])
-            _, level, ci, ce, _ = table_lookup(params, k, 0.0, eps_eq[i], int(state[i, S_CELL]),
-                                               int(state[i, S_CELL + 1]))
-            state[i, S_CELL] = ci
-            state[i, S_CELL + 1] = ce
-            if params[k, H_FLATTEN] != 0.0:
-                level = min(level, state[i, S_LEVEL])
-                state[i, S_LEVEL] = level
-            h, _ = film_lookup(params, k, level)
-            state[i, S_H_PREV] = h
-            state[i, S_H] = h
-            continue
-        state[i, S_TOOL] = k
-        state[i, S_EPS] = -1.0   # in contact: the film out of contact is to be evaluated again
-        pn = p_nom[i]
-        p_lub = lub[i, L_P_LUB]
-        tau_lub = lub[i, L_TAU_LUB]
-        active = lub[i, L_ACTIVE] != 0.0
+            k = int(state[i, S_TOOL])   # out of contact: the unloaded film of the last tool
+        # the boundary model at p_sol (0 out of contact) and the film at its contact level
         mu_b, level, ci, ce, flags = table_lookup(params, k, pn - p_lub, eps_eq[i],
                                                   int(state[i, S_CELL]), int(state[i, S_CELL + 1]))
         state[i, S_CELL] = ci
@@ -118,6 +108,13 @@ def mixed_law(p_nom, eps_eq, v_slide, temperature, tool_id, dt_phys, params, lub
             level = min(level, state[i, S_LEVEL])
             state[i, S_LEVEL] = level
         h, alpha_lub = film_lookup(params, k, level)
+        if not contact:
+            for c in range(n_out):
+                out[i, c] = 0.0
+            state[i, S_H_PREV] = h
+            state[i, S_H] = h
+            continue
+        active = lub[i, L_ACTIVE] != 0.0
         count_lookup(counters, pn - p_lub, flags)
         _, tau_sol, _, mu = decompose_kernel(pn, p_lub, mu_b, tau_lub, alpha_lub)
         # every column of a point in contact is written here (OUTPUTS: mu, regime, alpha, h,
